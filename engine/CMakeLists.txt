@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: MIT
+# phistar_engine: the physics, with no MPI (the target does not link it, so mpi.h cannot be included here).
+add_library(phistar_engine
+  composition.cpp
+  hard_sphere_state.cpp
+  ls/placement.cpp
+  ls/event_driven.cpp
+  ls/seeding.cpp
+  ls/diagnostics.cpp)
+target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)
+target_compile_options(phistar_engine PRIVATE -Wall -Wextra -Wpedantic)

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+/// A hard-sphere configuration in a periodic cubic box: what the seeding stage produces and the DEM stage
+/// consumes. Lengths are in units of the smallest diameter once seeding is done (d = 1), velocities in units of
+/// sqrt(kT/m) of the smallest grain (kT = 1). Positions are wrapped into [0, L).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace phistar::engine {
+
+using Vec3 = std::array<double, 3>;
+
+struct HardSphereState {
+  double box = 0.0;  ///< edge L of the cubic periodic cell
+  std::vector<Vec3> position;
+  std::vector<Vec3> velocity;
+  std::vector<double> diameter;
+  std::vector<std::int32_t> species;  ///< 0 = smallest
+  std::vector<std::int64_t> id;       ///< global ids 0..N-1, kept forever
+
+  std::size_t size() const { return position.size(); }
+  double packing_fraction() const;
+  /// Mass of grain i: (d_i / d_min)³, d_min the smallest diameter present.
+  std::vector<double> masses() const;
+  /// Multiplies every length (box, positions, diameters) by f.
+  void scale_lengths(double f);
+};
+
+}  // namespace phistar::engine

@@ -1,0 +1,408 @@
+// SPDX-License-Identifier: MIT
+#include "ls/event_driven.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "ls/collision_time.hpp"
+
+namespace phistar::engine {
+
+namespace {
+constexpr std::int32_t kShellEvent = -1;
+
+/// Minimum image of a difference known to lie within (−L, L): two compares instead of a libm rounding call.
+inline double wrap(double d, double box, double half) {
+  if (d > half) return d - box;
+  if (d < -half) return d + box;
+  return d;
+}
+}  // namespace
+
+EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
+    : options_(options), box_(s.box), inv_box_(1.0 / s.box), half_box_(0.5 * s.box), n_(s.size()), tree_(s.size()) {
+  if (n_ < 2) throw std::invalid_argument("event-driven dynamics needs at least two grains");
+  if (!(options_.skin > 0.0)) throw std::invalid_argument("skin must be positive");
+  p_.resize(n_);
+  base_ = s.diameter;
+  mass_ = s.masses();
+  inv_mass_.resize(n_);
+  species_ = s.species;
+  id_ = s.id;
+  for (std::size_t i = 0; i < n_; ++i) {
+    p_[i].x = s.position[i][0], p_[i].y = s.position[i][1], p_[i].z = s.position[i][2];
+    p_[i].vx = s.velocity[i][0], p_[i].vy = s.velocity[i][1], p_[i].vz = s.velocity[i][2];
+    inv_mass_[i] = 1.0 / mass_[i];
+    p_[i].t = 0.0;
+    p_[i].half_base = 0.5 * base_[i];
+  }
+  base_min_ = *std::min_element(base_.begin(), base_.end());
+  double vol = 0.0;
+  for (double b : base_) vol += b * b * b;
+  phi_unit_ = vol * std::numbers::pi / 6.0 / (box_ * box_ * box_);
+  ke_ = kinetic_energy();
+  ke_target_ = ke_;
+  if (!(ke_ > 0.0)) throw std::invalid_argument("event-driven dynamics needs a positive kinetic energy");
+  const auto n_species = static_cast<std::size_t>(*std::max_element(species_.begin(), species_.end())) + 1;
+  grids_.resize(n_species);
+  cx_.resize(n_), cy_.resize(n_), cz_.resize(n_), shell_.resize(n_);
+  nbr_.resize(n_);
+  cell_.assign(n_, -1), slot_.assign(n_, -1);
+  partner_.assign(n_, kShellEvent);
+  partner_count_.assign(n_, 0);
+  count_.assign(n_, 0);
+  check_box(1.0);
+  build_all_shells();
+  predict_all();
+}
+
+void EventDrivenMd::set_growth_rate(double gamma) {
+  if (gamma < 0.0) throw std::invalid_argument("growth rate must be ≥ 0");
+  synchronise();
+  gamma_ = gamma;
+  // γ is a ratio of speeds: d(d_min)/dt over the thermal speed sqrt(kT0/m_min) (m_min = 1).
+  g_ = gamma * std::sqrt(ke_target_ / (1.5 * static_cast<double>(n_))) / base_min_;
+  predict_all();
+}
+
+void EventDrivenMd::check_box(double scale) const {
+  // Shell overlap must be decided by a unique minimum image: two largest shells must fit in half the box.
+  const double base_max = *std::max_element(base_.begin(), base_.end());
+  const double reach = 2.0 * (0.5 * base_max + options_.skin * base_min_) * scale;
+  if (2.0 * reach >= box_)
+    throw std::invalid_argument("periodic box too small: L = " + std::to_string(box_ / (base_min_ * scale)) +
+                                " smallest diameters cannot hold two shells of the largest grains; use more grains");
+}
+
+// ---------------------------------------------------------------- clock and particles
+
+void EventDrivenMd::advance(std::size_t i) {
+  const double dt = now_ - p_[i].t;
+  p_[i].x += p_[i].vx * dt, p_[i].y += p_[i].vy * dt, p_[i].z += p_[i].vz * dt;
+  p_[i].t = now_;
+}
+
+void EventDrivenMd::advance_clock(double t) {
+  kt_time_ += (t - now_) * ke_ / (1.5 * static_cast<double>(n_));
+  now_ = t;
+}
+
+double EventDrivenMd::synchronise() {
+  for (std::size_t i = 0; i < n_; ++i) advance(i);
+  s_ref_ = scale_at(now_);
+  tree_.shift(now_);
+  for (Body& b : p_) b.t = 0.0;
+  const double shift = now_;
+  now_ = 0.0;
+  return shift;
+}
+
+// ---------------------------------------------------------------- prediction
+
+void EventDrivenMd::predict(std::size_t i) {
+  const double dti = now_ - p_[i].t;
+  const double xi = p_[i].x + p_[i].vx * dti, yi = p_[i].y + p_[i].vy * dti, zi = p_[i].z + p_[i].vz * dti;
+  const double vxi = p_[i].vx, vyi = p_[i].vy, vzi = p_[i].vz;
+  const double s = scale_at(now_);
+  const double half_bi = 0.5 * base_[i];
+  const double px = xi - cx_[i], py = yi - cy_[i], pz = zi - cz_[i];
+  double best = shell_exit_time(px * vxi + py * vyi + pz * vzi, px * px + py * py + pz * pz,
+                                vxi * vxi + vyi * vyi + vzi * vzi, shell_[i] - half_bi * s, half_bi * g_);
+  std::int32_t partner = kShellEvent;
+  for (const std::uint32_t j : nbr_[i]) {
+    const double dtj = now_ - p_[j].t;
+    double dx = p_[j].x + p_[j].vx * dtj - xi, dy = p_[j].y + p_[j].vy * dtj - yi, dz = p_[j].z + p_[j].vz * dtj - zi;
+    dx = wrap(dx, box_, half_box_);
+    dy = wrap(dy, box_, half_box_);
+    dz = wrap(dz, box_, half_box_);
+    const double dvx = p_[j].vx - vxi, dvy = p_[j].vy - vyi, dvz = p_[j].vz - vzi;
+    const double half_sum = half_bi + p_[j].half_base;
+    const double sigma = half_sum * s, a = half_sum * g_;
+    const double rv = dx * dvx + dy * dvy + dz * dvz;
+    const double vv = dvx * dvx + dvy * dvy + dvz * dvz;
+    const double B = rv - sigma * a;
+    const bool outruns_growth = vv >= a * a;
+    if (B >= 0.0 && outruns_growth) continue;  // receding faster than growth: never
+    const double rr = dx * dx + dy * dy + dz * dz;
+    const double C = rr - sigma * sigma;
+    // With A ≥ 0 the quadratic is convex, so its root lies beyond C / (−2B): skip pairs that cannot beat best.
+    if (outruns_growth && C > 0.0 && C >= -2.0 * B * best) continue;
+    const double t = collision_time(rv, rr, vv, sigma, a);
+    if (t < best) best = t, partner = static_cast<std::int32_t>(j);
+  }
+  partner_[i] = partner;
+  if (partner != kShellEvent) partner_count_[i] = count_[partner];
+  tree_.update(i, now_ + best);
+}
+
+void EventDrivenMd::predict_all() {
+  for (std::size_t i = 0; i < n_; ++i) predict(i);
+}
+
+// ---------------------------------------------------------------- collisions
+
+void EventDrivenMd::collide(std::size_t i, std::size_t j) {
+  advance(i), advance(j);
+  double dx = p_[j].x - p_[i].x, dy = p_[j].y - p_[i].y, dz = p_[j].z - p_[i].z;
+  dx = wrap(dx, box_, half_box_);
+  dy = wrap(dy, box_, half_box_);
+  dz = wrap(dz, box_, half_box_);
+  const double dvx = p_[j].vx - p_[i].vx, dvy = p_[j].vy - p_[i].vy, dvz = p_[j].vz - p_[i].vz;
+  const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double half_sum = 0.5 * (base_[i] + base_[j]);
+  const double sigma = half_sum * scale_at(now_), a = half_sum * g_;
+  // Impulse that reverses B = r·v − σa (the rate of r² − σ²), i.e. elastic in the frame of the growing contact;
+  // reversing B rather than the gap rate guarantees the pair separates even when round-off left it overlapped.
+  const double B = dx * dvx + dy * dvy + dz * dvz - sigma * a;
+  const double du = -2.0 * B / r;
+  const double m_eff = 1.0 / (inv_mass_[i] + inv_mass_[j]);
+  const double J = m_eff * du;
+  const double nx = dx / r, ny = dy / r, nz = dz / r;
+  const double u = (dx * dvx + dy * dvy + dz * dvz) / r;
+  p_[i].vx -= J * inv_mass_[i] * nx, p_[i].vy -= J * inv_mass_[i] * ny, p_[i].vz -= J * inv_mass_[i] * nz;
+  p_[j].vx += J * inv_mass_[j] * nx, p_[j].vy += J * inv_mass_[j] * ny, p_[j].vz += J * inv_mass_[j] * nz;
+  ke_ += J * (u + 0.5 * du);
+  virial_ += J * r;
+  ++count_[i], ++count_[j];
+  ++counters_.collisions;
+}
+
+// ---------------------------------------------------------------- neighbour shells and grids
+
+double EventDrivenMd::skin_now() const {
+  return std::max(options_.skin, options_.dilute_skin / packing_fraction()) * base_min_ * scale_at(now_);
+}
+
+void EventDrivenMd::refresh_shells_if_skin_shrank() {
+  // Shells and grid cells sized in a dilute stage would stay oversized as Φ rises; renew them all once the
+  // skin has shrunk by a fifth (a handful of times per growth run).
+  if (skin_now() < 0.8 * skin_built_) build_all_shells();
+}
+
+void EventDrivenMd::grid_insert(std::size_t i) {
+  Grid& g = grids_[species_[i]];
+  auto c = [&](double v) { return std::min(g.n - 1, static_cast<int>(v * inv_box_ * g.n)); };
+  const std::int32_t cell = (c(cx_[i]) * g.n + c(cy_[i])) * g.n + c(cz_[i]);
+  auto& entries = g.cells[cell];
+  cell_[i] = cell;
+  slot_[i] = static_cast<std::int32_t>(entries.size());
+  entries.push_back({cx_[i], cy_[i], cz_[i], shell_[i], static_cast<std::uint32_t>(i)});
+  g.max_shell = std::max(g.max_shell, shell_[i]);
+}
+
+void EventDrivenMd::grid_remove(std::size_t i) {
+  auto& entries = grids_[species_[i]].cells[cell_[i]];
+  const auto slot = static_cast<std::size_t>(slot_[i]);
+  entries[slot] = entries.back();
+  slot_[entries[slot].id] = static_cast<std::int32_t>(slot);
+  entries.pop_back();
+  cell_[i] = slot_[i] = -1;
+}
+
+void EventDrivenMd::rebuild_grid(std::size_t k) {
+  Grid& g = grids_[k];
+  g.max_shell = 0.0;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (static_cast<std::size_t>(species_[i]) == k) g.max_shell = std::max(g.max_shell, shell_[i]);
+  // 5 % head-room so that growth does not force a rebuild at the next shell event.
+  g.n = std::max(1, static_cast<int>(std::floor(box_ / (2.0 * g.max_shell * 1.05))));
+  g.cell = box_ / g.n;
+  g.cells.assign(static_cast<std::size_t>(g.n) * g.n * g.n, {});
+  for (std::size_t i = 0; i < n_; ++i)
+    if (static_cast<std::size_t>(species_[i]) == k) grid_insert(i);
+  ++counters_.grid_rebuilds;
+}
+
+void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
+  const double ci[3] = {cx_[i], cy_[i], cz_[i]};
+  for (const Grid& g : grids_) {
+    if (g.cells.empty()) continue;
+    const int reach = static_cast<int>(std::ceil((shell_[i] + g.max_shell) / g.cell));
+    int lo[3], hi[3], home[3];
+    for (int d = 0; d < 3; ++d) {
+      home[d] = std::min(g.n - 1, static_cast<int>(ci[d] * inv_box_ * g.n));
+      if (2 * reach + 1 >= g.n) lo[d] = 0, hi[d] = g.n - 1, home[d] = 0;  // visit every cell once
+      else lo[d] = -reach, hi[d] = reach;
+    }
+    for (int a = lo[0]; a <= hi[0]; ++a)
+      for (int b = lo[1]; b <= hi[1]; ++b)
+        for (int c = lo[2]; c <= hi[2]; ++c) {
+          const int ca = (home[0] + a + g.n) % g.n, cb = (home[1] + b + g.n) % g.n, cc = (home[2] + c + g.n) % g.n;
+          for (const Grid::Entry& e : g.cells[(ca * g.n + cb) * g.n + cc]) {
+            const std::uint32_t j = e.id;
+            if (j == i || (only_higher && j < i)) continue;
+            const double dx = wrap(e.x - ci[0], box_, half_box_), dy = wrap(e.y - ci[1], box_, half_box_),
+                         dz = wrap(e.z - ci[2], box_, half_box_);
+            const double reach_ij = shell_[i] + e.shell;
+            if (dx * dx + dy * dy + dz * dz < reach_ij * reach_ij) {
+              nbr_[i].push_back(j);
+              nbr_[j].push_back(static_cast<std::uint32_t>(i));
+            }
+          }
+        }
+  }
+}
+
+void EventDrivenMd::build_all_shells() {
+  const double s = scale_at(now_);
+  const double skin = skin_now();
+  skin_built_ = skin;
+  for (std::size_t i = 0; i < n_; ++i) {
+    advance(i);
+    p_[i].x -= box_ * std::floor(p_[i].x * inv_box_);
+    p_[i].y -= box_ * std::floor(p_[i].y * inv_box_);
+    p_[i].z -= box_ * std::floor(p_[i].z * inv_box_);
+    cx_[i] = p_[i].x, cy_[i] = p_[i].y, cz_[i] = p_[i].z;
+    shell_[i] = 0.5 * base_[i] * s + skin;
+    nbr_[i].clear();
+  }
+  for (std::size_t k = 0; k < grids_.size(); ++k) rebuild_grid(k);
+  for (std::size_t i = 0; i < n_; ++i) link_neighbours_of(i, true);
+}
+
+void EventDrivenMd::rebuild_shell(std::size_t i) {
+  advance(i);
+  for (const std::uint32_t j : nbr_[i]) {
+    auto& list = nbr_[j];
+    auto it = std::find(list.begin(), list.end(), static_cast<std::uint32_t>(i));
+    *it = list.back();
+    list.pop_back();
+  }
+  nbr_[i].clear();
+  grid_remove(i);
+  p_[i].x -= box_ * std::floor(p_[i].x * inv_box_);
+  p_[i].y -= box_ * std::floor(p_[i].y * inv_box_);
+  p_[i].z -= box_ * std::floor(p_[i].z * inv_box_);
+  cx_[i] = p_[i].x, cy_[i] = p_[i].y, cz_[i] = p_[i].z;
+  shell_[i] = 0.5 * base_[i] * scale_at(now_) + skin_now();
+  grid_insert(i);
+  Grid& g = grids_[species_[i]];
+  if (2.0 * g.max_shell > g.cell) rebuild_grid(static_cast<std::size_t>(species_[i]));
+  link_neighbours_of(i, false);
+  ++counters_.shell_rebuilds;
+}
+
+// ---------------------------------------------------------------- thermostat and main loop
+
+double EventDrivenMd::rescale_temperature() {
+  const double shift = synchronise();
+  const double ke = kinetic_energy();
+  const double f = std::sqrt(ke_target_ / ke);
+  for (std::size_t i = 0; i < n_; ++i) p_[i].vx *= f, p_[i].vy *= f, p_[i].vz *= f;
+  ke_ = ke_target_;
+  ++counters_.rescales;
+  refresh_shells_if_skin_shrank();
+  predict_all();
+  return shift;
+}
+
+void EventDrivenMd::run(double t_stop, std::uint64_t max_collisions) {
+  const double tol = options_.temperature_tolerance;
+  while (counters_.collisions < max_collisions) {
+    const std::size_t i = tree_.top();
+    const double t = tree_.time(i);
+    if (t > t_stop) {
+      advance_clock(t_stop);
+      return;
+    }
+    advance_clock(t);
+    const std::int32_t p = partner_[i];
+    if (p == kShellEvent) {
+      rebuild_shell(i);
+      predict(i);
+    } else if (count_[p] != partner_count_[i]) {
+      ++counters_.stale_events;
+      predict(i);
+    } else {
+      collide(i, static_cast<std::size_t>(p));
+      predict(i);
+      predict(static_cast<std::size_t>(p));
+      if (g_ > 0.0 && std::abs(ke_ / ke_target_ - 1.0) > tol) t_stop -= rescale_temperature();  // clock re-based
+    }
+  }
+}
+
+void EventDrivenMd::run_collisions(std::uint64_t n) {
+  run(kNever, counters_.collisions + n);
+  synchronise();
+}
+
+void EventDrivenMd::grow_to(double phi) {
+  if (!(g_ > 0.0)) throw std::invalid_argument("grow_to needs a positive growth rate");
+  const double s_target = std::cbrt(phi / phi_unit_);
+  if (!(s_target > s_ref_)) throw std::invalid_argument("grow_to: target packing fraction is not above the current one");
+  check_box(s_target);
+  synchronise();
+  const double t_end = (s_target - s_ref_) / g_;
+  run(t_end, UINT64_MAX);
+  synchronise();
+  s_ref_ = s_target;  // exact end point, free of the rounding of s_ref + g·t
+}
+
+// ---------------------------------------------------------------- observables
+
+double EventDrivenMd::packing_fraction() const {
+  const double s = scale_at(now_);
+  return phi_unit_ * s * s * s;
+}
+
+double EventDrivenMd::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) e += mass_[i] * (p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy + p_[i].vz * p_[i].vz);
+  return 0.5 * e;
+}
+
+Vec3 EventDrivenMd::momentum() const {
+  Vec3 p{0, 0, 0};
+  for (std::size_t i = 0; i < n_; ++i) p[0] += mass_[i] * p_[i].vx, p[1] += mass_[i] * p_[i].vy, p[2] += mass_[i] * p_[i].vz;
+  return p;
+}
+
+double EventDrivenMd::momentum_scale() const {
+  double p = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) p += mass_[i] * std::sqrt(p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy + p_[i].vz * p_[i].vz);
+  return p;
+}
+
+double EventDrivenMd::collisions_per_particle() const {
+  return 2.0 * static_cast<double>(counters_.collisions) / static_cast<double>(n_);
+}
+
+double EventDrivenMd::mean_neighbours() const {
+  std::size_t total = 0;
+  for (const auto& list : nbr_) total += list.size();
+  return static_cast<double>(total) / static_cast<double>(n_);
+}
+
+void EventDrivenMd::reset_virial() { virial_ = 0.0, kt_time_ = 0.0; }
+
+double EventDrivenMd::reduced_pressure() const {
+  if (!(kt_time_ > 0.0)) return 1.0;
+  return 1.0 + virial_ / (3.0 * static_cast<double>(n_) * kt_time_);
+}
+
+HardSphereState EventDrivenMd::state() const {
+  HardSphereState s;
+  s.box = box_;
+  s.position.resize(n_), s.velocity.resize(n_), s.diameter.resize(n_);
+  s.species = species_;
+  s.id = id_;
+  const double scale = scale_at(now_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double dt = now_ - p_[i].t;
+    double p[3] = {p_[i].x + p_[i].vx * dt, p_[i].y + p_[i].vy * dt, p_[i].z + p_[i].vz * dt};
+    for (int k = 0; k < 3; ++k) {
+      p[k] -= box_ * std::floor(p[k] * inv_box_);
+      if (p[k] >= box_) p[k] = 0.0;  // -1e-17 wraps to L by rounding
+      s.position[i][k] = p[k];
+    }
+    s.velocity[i] = {p_[i].vx, p_[i].vy, p_[i].vz};
+    s.diameter[i] = base_[i] * scale;
+  }
+  return s;
+}
+
+}  // namespace phistar::engine
