@@ -1,1 +1,4 @@
-# placeholder
+# SPDX-License-Identifier: MIT
+add_executable(phistar main.cpp seed_command.cpp)
+target_link_libraries(phistar PRIVATE phistar_io phistar_engine CLI11::CLI11)
+target_compile_options(phistar PRIVATE -Wall -Wextra)

@@ -70,14 +70,23 @@ SeedReport run_seeding(const SeedSpec& spec) {
     const double target = spec.collisions_per_grain;
     double gamma = spec.first_guess_c / target;
     double best_error = INFINITY;
+    double prev_gamma = 0.0, prev_n = 0.0;
     r.iterations = 0;
     for (int it = 0; it < spec.max_iterations; ++it) {
       Agitated a = agitate(start, spec, gamma);
       ++r.iterations;
-      const double error = std::abs(a.ncoll / target - 1.0);
+      const double n = a.ncoll;
+      const double error = std::abs(n / target - 1.0);
       if (error < best_error) best_error = error, best = std::move(a), r.growth_rate = gamma;
       if (error <= spec.target_tolerance) break;
-      gamma *= best.ncoll / target;  // n ∝ 1/γ, stepping from the best run so far
+      // n ≈ c·γ^(−α): α = 1 at first, then the slope measured between the last two runs (secant in log–log).
+      double alpha = 1.0;
+      if (prev_gamma > 0.0 && prev_gamma != gamma && prev_n > 0.0 && n > 0.0) {
+        const double measured = -std::log(n / prev_n) / std::log(gamma / prev_gamma);
+        if (measured > 0.2 && measured < 5.0) alpha = measured;
+      }
+      prev_gamma = gamma, prev_n = n;
+      gamma *= std::pow(n / target, 1.0 / alpha);
     }
   }
   // Units of PROTOCOL.md §3: smallest diameter 1, kT = 1 for the small-grain mass.

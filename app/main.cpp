@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+/// phistar: the command line. Subcommands map one to one onto the stages of PROTOCOL.md; each returns the
+/// process status (0 done, 2 bad input, 1 failure).
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "seed_command.hpp"
+#include "version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"phistar — maximum random packing fraction Φ* of sphere mixtures (Roux, Chevoir & Toussaint)"};
+  cli.set_version_flag("--version", phistar::kVersion);
+  cli.require_subcommand(1);
+
+  std::string job, output;
+  std::uint64_t sample = 0;
+  auto* seed = cli.add_subcommand("seed", "place and agitate (serial Lubachevsky–Stillinger stage); write an H5MD state");
+  seed->add_option("job", job, "job file (TOML)")->required();
+  seed->add_option("-o,--output", output, "output HDF5 file (H5MD 1.1 layout)")->required();
+  seed->add_option("--sample", sample, "sample index k: the random stream of the job seed")->default_val(0);
+
+  auto* check = cli.add_subcommand("check", "validate a job file and print the resolved job (all defaults filled)");
+  check->add_option("job", job, "job file (TOML)")->required();
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (*seed) return phistar::app::seed_command(job, output, sample);
+  return phistar::app::check_command(job);
+}

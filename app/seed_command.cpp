@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+#include "seed_command.hpp"
+
+#include <cstdio>
+#include <exception>
+
+#include "h5md_file.hpp"
+#include "job.hpp"
+#include "job_error.hpp"
+#include "ls/placement.hpp"
+#include "ls/seeding.hpp"
+
+namespace phistar::app {
+
+namespace {
+constexpr int kBadInput = 2;
+}
+
+int check_command(const std::string& job_path) {
+  try {
+    const io::Job job = io::load_job(job_path);
+    std::fputs(job.to_toml().c_str(), stdout);
+    return 0;
+  } catch (const io::JobError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kBadInput;
+  }
+}
+
+int seed_command(const std::string& job_path, const std::string& output, std::uint64_t sample) {
+  io::Job job;
+  try {
+    job = io::load_job(job_path);
+    io::check_writable(output);
+  } catch (const io::JobError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kBadInput;
+  }
+  engine::SeedReport r;
+  try {
+    r = engine::run_seeding(job.seed_spec(sample));
+  } catch (const engine::PlacementError& e) {
+    std::fprintf(stderr, "error: %s\n",
+                 io::JobError(job.file, job.line_of("placement.phi"), "placement.phi", std::to_string(job.placement.phi),
+                              e.what())
+                     .what());
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n",
+                 io::JobError(job.file, job.line_of("system.n"), "system.n", std::to_string(job.system.n), e.what()).what());
+    return kBadInput;
+  }
+  io::SeedFile f;
+  f.state = std::move(r.state);
+  f.job_text = job.to_toml();
+  f.observables = {{"packing_fraction", r.packing_fraction},
+                   {"collisions_per_particle", r.collisions_per_particle},
+                   {"reduced_pressure", r.reduced_pressure},
+                   {"growth_rate", r.growth_rate},
+                   {"collisions", static_cast<double>(r.counters.collisions)},
+                   {"agitation_runs", static_cast<double>(r.iterations)}};
+  try {
+    io::write_seed_file(output, f);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  const auto& c = job.system.composition;
+  const std::int64_t n2 = c.species.size() > 1 ? c.species.back().count : 0;
+  std::printf("phistar seed: %s (sample %llu)\n", job.name.c_str(), static_cast<unsigned long long>(sample));
+  std::printf("  grains      N = %lld (N2 = %lld large, D/d = %g, p = %.4f)\n", static_cast<long long>(c.total()),
+              static_cast<long long>(n2), c.max_diameter(), job.system.large_fraction);
+  std::printf("  placement   %s at phi0 = %g\n", job.placement.kind == engine::PlacementKind::fcc ? "FCC" : "random",
+              job.placement.phi);
+  if (job.agitation.mode == engine::AgitationMode::mix)
+    std::printf("  agitation   elastic mixing at phi = %.12f\n", r.packing_fraction);
+  else
+    std::printf("  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d run%s)\n", r.packing_fraction, r.growth_rate,
+                r.iterations, r.iterations > 1 ? "s to hit the collision target" : "");
+  std::printf("  collisions  %.1f per grain (%llu in all) in %.2f s (%.2f M/s)\n", r.collisions_per_particle,
+              static_cast<unsigned long long>(r.counters.collisions), r.agitation_seconds,
+              r.counters.collisions / r.agitation_seconds / 1e6);
+  std::printf("  pressure    Z = PV/NkT = %.4f\n", r.reduced_pressure);
+  std::printf("  wrote       %s\n", output.c_str());
+  return 0;
+}
+
+}  // namespace phistar::app

@@ -1,0 +1,373 @@
+// SPDX-License-Identifier: MIT
+#include "job.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "job_error.hpp"
+
+namespace phistar::io {
+
+namespace {
+
+const double kFccMax = std::numbers::pi / (3.0 * std::numbers::sqrt2);
+
+std::string render(const toml::node& n) {
+  std::ostringstream s;
+  if (n.is_table()) s << "{table}";
+  else if (auto a = n.as_array()) s << *a;
+  else n.visit([&](auto&& v) { s << v; });
+  return s.str();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+/// One TOML table under validation: typed getters that record which keys were read, then reject the rest.
+class Section {
+ public:
+  Section(const toml::table* t, std::string prefix, Job& job, long line)
+      : t_(t), prefix_(std::move(prefix)), job_(job), line_(line) {}
+
+  bool present() const { return t_ != nullptr; }
+  bool has(const std::string& key) const { return t_ && t_->contains(key); }
+  std::string dotted(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  long line() const { return line_; }
+
+  const toml::node* take(const std::string& key) {
+    allowed_.push_back(key);
+    if (!t_) return nullptr;
+    const toml::node* n = t_->get(key);
+    if (n) {
+      seen_.insert(key);
+      job_.lines[dotted(key)] = static_cast<long>(n->source().begin.line);
+    }
+    return n;
+  }
+
+  [[noreturn]] void fail(const std::string& key, const toml::node* n, const std::string& allowed) const {
+    throw JobError(job_.file, n ? static_cast<long>(n->source().begin.line) : line_, dotted(key),
+                   n ? render(*n) : std::string(), allowed);
+  }
+
+  /// A float key (integers accepted) within [lo, hi] with open/closed ends.
+  std::optional<double> number(const std::string& key, double lo, double hi, bool lo_open, bool hi_open,
+                               const std::string& what) {
+    const toml::node* n = take(key);
+    if (!n) return std::nullopt;
+    double v;
+    if (auto f = n->value_exact<double>()) v = *f;
+    else if (auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
+    else fail(key, n, "must be a number (" + what + ")");
+    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok)
+      fail(key, n, "must be in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
+                       (hi_open ? ")" : "]") + " (" + what + ")");
+    return v;
+  }
+
+  std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi, const std::string& what) {
+    const toml::node* n = take(key);
+    if (!n) return std::nullopt;
+    auto i = n->value_exact<std::int64_t>();
+    if (!i) fail(key, n, "must be an integer (" + what + ")");
+    if (*i < lo || *i > hi)
+      fail(key, n, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (" + what + ")");
+    return *i;
+  }
+
+  std::optional<std::string> text(const std::string& key) {
+    const toml::node* n = take(key);
+    if (!n) return std::nullopt;
+    auto s = n->value_exact<std::string>();
+    if (!s) fail(key, n, "must be a string");
+    return *s;
+  }
+
+  std::optional<std::string> choice(const std::string& key, const std::vector<std::string>& options) {
+    const toml::node* n = take(key);
+    if (!n) return std::nullopt;
+    auto s = n->value_exact<std::string>();
+    std::string list;
+    for (const auto& o : options) list += (list.empty() ? "" : ", ") + ("\"" + o + "\"");
+    if (!s || std::find(options.begin(), options.end(), *s) == options.end()) fail(key, n, "must be one of " + list);
+    return *s;
+  }
+
+  /// Rejects every key that no getter asked for.
+  void reject_unknown() const {
+    if (!t_) return;
+    for (auto&& [k, v] : *t_) {
+      const std::string key(k.str());
+      if (seen_.count(key)) continue;
+      std::string list;
+      for (const auto& a : allowed_) list += (list.empty() ? "" : ", ") + a;
+      throw JobError(job_.file, static_cast<long>(k.source().begin.line), dotted(key), render(v),
+                     "unknown key" + (list.empty() ? std::string() : " (allowed in [" + prefix_ + "]: " + list + ")"));
+    }
+  }
+
+ private:
+  const toml::table* t_;
+  std::string prefix_;
+  Job& job_;
+  long line_;
+  std::set<std::string> seen_;
+  std::vector<std::string> allowed_;
+};
+
+Section section(const toml::table& root, const std::string& name, Job& job) {
+  const toml::node* n = root.get(name);
+  if (!n) return Section(nullptr, name, job, 1);
+  const long line = static_cast<long>(n->source().begin.line);
+  if (!n->is_table()) throw JobError(job.file, line, name, render(*n), "must be a table [" + name + "]");
+  job.lines[name] = line;
+  return Section(n->as_table(), name, job, line);
+}
+
+void read_system(const toml::table& root, Job& job) {
+  Section s = section(root, "system", job);
+  if (!s.present()) throw JobError(job.file, 1, "system", "", "missing table [system] (give n, or [[system.species]])");
+  auto& sys = job.system;
+  const toml::node* species = s.take("species");
+  const auto n = s.integer("n", 2, 100000000, "total number of grains");
+  const auto ratio = s.number("size_ratio", 1.0, 100.0, false, false, "D/d of the binary mixture");
+  const auto p = s.number("large_fraction", 0.0, 1.0, false, true, "solid volume fraction p of the large grains");
+  const auto n_large = s.integer("n_large", 0, 100000000, "expected N2, checked against the rounding of the helper");
+  s.reject_unknown();
+  if (species) {
+    for (const char* helper : {"n", "size_ratio", "large_fraction", "n_large"})
+      if (s.has(helper))
+        s.fail(helper, s.take(helper), "give either [[system.species]] or the binary helper (n, size_ratio, large_fraction), not both");
+    const toml::array* arr = species->as_array();
+    if (!arr || arr->empty() || !arr->is_array_of_tables())
+      s.fail("species", species, "must be a non-empty array of tables [[system.species]] with diameter and count");
+    sys.explicit_species = true;
+    int index = 0;
+    for (const toml::node& item : *arr) {
+      Section sp(item.as_table(), "system.species[" + std::to_string(index++) + "]", job,
+                 static_cast<long>(item.source().begin.line));
+      const auto d = sp.number("diameter", 0.0, 1e6, true, false, "grain diameter, any length unit");
+      const auto c = sp.integer("count", 1, 100000000, "number of grains of this species");
+      sp.reject_unknown();
+      if (!d || !c) sp.fail(d ? "count" : "diameter", nullptr, "required in every [[system.species]]");
+      sys.composition.species.push_back({*d, *c});
+    }
+    auto& list = sys.composition.species;
+    std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.diameter < b.diameter; });
+    for (std::size_t k = 1; k < list.size(); ++k)
+      if (list[k].diameter == list[k - 1].diameter)
+        s.fail("species", species, "two species share the diameter " + fmt(list[k].diameter));
+    const double d0 = list.front().diameter;
+    for (auto& sp : list) sp.diameter /= d0;  // the smallest diameter is the length unit
+    sys.n = sys.composition.total();
+    sys.size_ratio = list.back().diameter;
+    sys.large_fraction = list.size() > 1 ? sys.composition.volume_fraction(list.size() - 1) : 0.0;
+    return;
+  }
+  if (!n) s.fail("n", nullptr, "required: the number of grains (or list [[system.species]])");
+  sys.n = *n;
+  if (ratio) sys.size_ratio = *ratio;
+  if (p) sys.large_fraction = *p;
+  if (sys.large_fraction > 0.0 && sys.size_ratio == 1.0)
+    s.fail("size_ratio", s.take("size_ratio"), "must exceed 1 when large_fraction > 0");
+  try {
+    sys.composition = engine::binary_composition(sys.n, sys.size_ratio, sys.large_fraction);
+  } catch (const std::invalid_argument& e) {
+    s.fail("large_fraction", s.take("large_fraction"), e.what());
+  }
+  if (sys.large_fraction > 0.0 && sys.composition.species.size() < 2)
+    s.fail("large_fraction", s.take("large_fraction"), "rounds to no large grain for n = " + std::to_string(sys.n));
+  if (n_large) {
+    const std::int64_t got = sys.composition.species.size() > 1 ? sys.composition.species[1].count : 0;
+    if (got != *n_large)
+      s.fail("n_large", s.take("n_large"), "inconsistent with n, size_ratio and large_fraction, which give N2 = " +
+                                                std::to_string(got));
+  }
+}
+
+void read_placement(const toml::table& root, Job& job) {
+  Section s = section(root, "placement", job);
+  if (!s.present()) throw JobError(job.file, 1, "placement", "", "missing table [placement] (kind, phi)");
+  auto& pl = job.placement;
+  const auto kind = s.choice("kind", {"random", "fcc"});
+  if (kind) pl.kind = *kind == "fcc" ? engine::PlacementKind::fcc : engine::PlacementKind::random;
+  const auto phi = s.number("phi", 0.0, kFccMax, true, false, "initial packing fraction Φ0");
+  const auto failures = s.integer("max_failures", 1, 1000000000000, "consecutive failed random tries per grain before giving up");
+  s.reject_unknown();
+  if (!phi) s.fail("phi", nullptr, "required: the initial packing fraction Φ0");
+  pl.phi = *phi;
+  if (failures) pl.max_failures = *failures;
+  if (pl.kind == engine::PlacementKind::random && pl.phi > 0.45)
+    s.fail("phi", s.take("phi"), "random sequential addition cannot reach Φ0 > 0.45 (it jams near 0.38 for one size); use kind = \"fcc\" or a lower phi");
+  if (pl.kind == engine::PlacementKind::fcc) {
+    if (job.system.composition.species.size() != 1)
+      s.fail("kind", s.take("kind"), "an FCC lattice needs a single species (large_fraction = 0)");
+    const std::int64_t n = job.system.n;
+    const auto cells = std::llround(std::cbrt(static_cast<double>(n) / 4.0));
+    if (4 * cells * cells * cells != n)
+      s.fail("kind", s.take("kind"), "an FCC lattice needs system.n = 4·k³ (e.g. 500, 1372, 2916, 4000); n = " + std::to_string(n));
+  }
+}
+
+void read_agitation(const toml::table& root, Job& job) {
+  Section s = section(root, "agitation", job);
+  if (!s.present()) throw JobError(job.file, 1, "agitation", "", "missing table [agitation] (mode = \"grow\" or \"mix\")");
+  auto& ag = job.agitation;
+  const auto mode = s.choice("mode", {"grow", "mix"});
+  if (mode) ag.mode = *mode == "mix" ? engine::AgitationMode::mix : engine::AgitationMode::grow;
+  const auto phi = s.number("phi", 0.0, kFccMax, true, true, "final packing fraction Φ1 of the growth");
+  const auto rate = s.number("growth_rate", 0.0, 10.0, true, false, "γ = (d d_min/dt) / sqrt(kT/m_min)");
+  const auto ncoll = s.number("collisions_per_grain", 0.0, 1e9, true, false, "collisions / N");
+  const auto tol = s.number("target_tolerance", 0.0, 1.0, true, true, "relative tolerance on the collision target");
+  const auto iters = s.integer("max_iterations", 1, 50, "growth runs allowed to hit the collision target");
+  const auto skin = s.number("skin", 0.0, 5.0, true, false, "neighbour-shell thickness in smallest diameters");
+  const auto dilute = s.number("dilute_skin", 0.0, 5.0, false, false, "extra shell thickness × Φ at low density");
+  const auto ttol = s.number("temperature_tolerance", 0.0, 1.0, true, true, "relative temperature drift before rescaling");
+  s.reject_unknown();
+  if (tol) ag.target_tolerance = *tol;
+  if (iters) ag.max_iterations = *iters;
+  if (skin) ag.skin = *skin;
+  if (dilute) ag.dilute_skin = *dilute;
+  if (ttol) ag.temperature_tolerance = *ttol;
+  if (ag.mode == engine::AgitationMode::mix) {
+    if (phi) s.fail("phi", s.take("phi"), "mixing runs at the placement's packing fraction; remove phi or use mode = \"grow\"");
+    if (rate) s.fail("growth_rate", s.take("growth_rate"), "only meaningful with mode = \"grow\"");
+    if (!ncoll) s.fail("collisions_per_grain", nullptr, "required with mode = \"mix\": the length of the mixing run");
+    ag.collisions_per_grain = *ncoll;
+    return;
+  }
+  if (!phi) s.fail("phi", nullptr, "required with mode = \"grow\": the final packing fraction Φ1");
+  ag.phi = *phi;
+  if (ag.phi <= job.placement.phi)
+    s.fail("phi", s.take("phi"), "must exceed placement.phi = " + fmt(job.placement.phi) + " for a growth");
+  if (rate && ncoll)
+    s.fail("collisions_per_grain", s.take("collisions_per_grain"),
+           "give growth_rate or collisions_per_grain (a target for choosing the rate), not both");
+  if (!rate && !ncoll) s.fail("growth_rate", nullptr, "give growth_rate, or collisions_per_grain as a target");
+  if (rate) ag.growth_rate = *rate;
+  if (ncoll) ag.collisions_per_grain = *ncoll;
+}
+
+}  // namespace
+
+long Job::line_of(const std::string& key) const {
+  if (auto it = lines.find(key); it != lines.end()) return it->second;
+  if (auto dot = key.find('.'); dot != std::string::npos)
+    if (auto it = lines.find(key.substr(0, dot)); it != lines.end()) return it->second;
+  return 1;
+}
+
+Job parse_job(const std::string& text, const std::string& name) {
+  Job job;
+  job.file = name;
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw JobError(name, static_cast<long>(e.source().begin.line), "", "", "TOML syntax error: " + std::string(e.description()));
+  }
+  Section head = section(root, "job", job);
+  const auto jname = head.text("name");
+  const auto description = head.text("description");
+  const auto seed = head.integer("seed", 0, INT64_MAX, "random seed of the job; sample k uses stream k");
+  head.reject_unknown();
+  job.name = jname ? *jname : std::string();
+  if (description) job.description = *description;
+  if (seed) job.seed = static_cast<std::uint64_t>(*seed);
+  read_system(root, job);
+  read_placement(root, job);
+  read_agitation(root, job);
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (key == "job" || key == "system" || key == "placement" || key == "agitation") continue;
+    throw JobError(name, static_cast<long>(k.source().begin.line), key, render(v),
+                   "unknown table (allowed: [job], [system], [placement], [agitation])");
+  }
+  return job;
+}
+
+Job load_job(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw JobError(path, 0, "", "", "cannot read the job file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  Job job = parse_job(text.str(), path);
+  if (job.name.empty()) {
+    const auto slash = path.find_last_of('/');
+    std::string stem = path.substr(slash == std::string::npos ? 0 : slash + 1);
+    if (auto dot = stem.rfind('.'); dot != std::string::npos) stem.resize(dot);
+    job.name = stem;
+  }
+  return job;
+}
+
+engine::SeedSpec Job::seed_spec(std::uint64_t sample) const {
+  engine::SeedSpec s;
+  s.composition = system.composition;
+  s.seed = seed;
+  s.stream = sample;
+  s.placement = placement.kind;
+  s.phi0 = placement.phi;
+  s.max_failures = placement.max_failures;
+  s.mode = agitation.mode;
+  s.phi1 = agitation.mode == engine::AgitationMode::grow ? agitation.phi : placement.phi;
+  s.growth_rate = agitation.growth_rate;
+  s.collisions_per_grain = agitation.collisions_per_grain;
+  s.target_tolerance = agitation.target_tolerance;
+  s.max_iterations = static_cast<int>(agitation.max_iterations);
+  s.edmd.skin = agitation.skin;
+  s.edmd.dilute_skin = agitation.dilute_skin;
+  s.edmd.temperature_tolerance = agitation.temperature_tolerance;
+  return s;
+}
+
+std::string Job::to_toml() const {
+  toml::table root;
+  toml::table head{{"name", name}, {"seed", static_cast<std::int64_t>(seed)}};
+  if (!description.empty()) head.insert("description", description);
+  root.insert("job", head);
+  toml::table sys;
+  if (system.explicit_species) {
+    toml::array list;
+    for (const auto& sp : system.composition.species) list.push_back(toml::table{{"diameter", sp.diameter}, {"count", sp.count}});
+    sys.insert("species", list);
+  } else {
+    sys.insert("n", system.n);
+    sys.insert("size_ratio", system.size_ratio);
+    sys.insert("large_fraction", system.large_fraction);
+    sys.insert("n_large", system.composition.species.size() > 1 ? system.composition.species[1].count : 0);
+  }
+  root.insert("system", sys);
+  root.insert("placement", toml::table{{"kind", placement.kind == engine::PlacementKind::fcc ? "fcc" : "random"},
+                                       {"phi", placement.phi},
+                                       {"max_failures", placement.max_failures}});
+  toml::table ag{{"mode", agitation.mode == engine::AgitationMode::mix ? "mix" : "grow"}};
+  if (agitation.mode == engine::AgitationMode::grow) {
+    ag.insert("phi", agitation.phi);
+    if (agitation.growth_rate > 0.0) ag.insert("growth_rate", agitation.growth_rate);
+  }
+  if (agitation.collisions_per_grain > 0.0) ag.insert("collisions_per_grain", agitation.collisions_per_grain);
+  ag.insert("target_tolerance", agitation.target_tolerance);
+  ag.insert("max_iterations", agitation.max_iterations);
+  ag.insert("skin", agitation.skin);
+  ag.insert("dilute_skin", agitation.dilute_skin);
+  ag.insert("temperature_tolerance", agitation.temperature_tolerance);
+  root.insert("agitation", ag);
+  std::ostringstream out;
+  out << toml::toml_formatter(root);
+  return out.str() + "\n";
+}
+
+}  // namespace phistar::io

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+/// Job files (TOML): parsing, strict validation and the resolved job.
+/// Every key is checked for type and range, unknown keys and tables are rejected, and inconsistent
+/// combinations are reported against the line of the key that breaks them — always as one JobError line.
+/// Defaults live only in the structs below; the resolved job (all defaults filled) is rendered back to TOML
+/// and stored in every output, so every output names exactly what produced it.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "composition.hpp"
+#include "ls/seeding.hpp"
+
+namespace phistar::io {
+
+struct SystemSection {
+  std::int64_t n = 0;           ///< total grains (binary helper); required unless species are listed
+  double size_ratio = 3.0;      ///< D/d
+  double large_fraction = 0.0;  ///< p, solid volume fraction of the large grains
+  engine::Composition composition;  ///< resolved species (from the helper or from [[system.species]])
+  bool explicit_species = false;
+};
+
+struct PlacementSection {
+  engine::PlacementKind kind = engine::PlacementKind::random;
+  double phi = 0.05;
+  std::int64_t max_failures = 1000000;
+};
+
+struct AgitationSection {
+  engine::AgitationMode mode = engine::AgitationMode::grow;
+  double phi = 0.0;                    ///< grow: Φ1
+  double growth_rate = 0.0;            ///< grow: γ (0 = chosen from collisions_per_grain)
+  double collisions_per_grain = 0.0;   ///< mix: length; grow: target when growth_rate is not given
+  double target_tolerance = 0.05;
+  std::int64_t max_iterations = 6;
+  double skin = engine::EdmdOptions{}.skin;
+  double dilute_skin = engine::EdmdOptions{}.dilute_skin;
+  double temperature_tolerance = engine::EdmdOptions{}.temperature_tolerance;
+};
+
+struct Job {
+  std::string file;  ///< path as given (for messages)
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  SystemSection system;
+  PlacementSection placement;
+  AgitationSection agitation;
+  std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing
+
+  /// Source line of a key (its table's line, or 1 when neither is known).
+  long line_of(const std::string& key) const;
+  /// The seeding stage's input for sample `sample` (stream = sample index).
+  engine::SeedSpec seed_spec(std::uint64_t sample) const;
+  /// The resolved job as TOML text (every key explicit); parsing it gives the same Job.
+  std::string to_toml() const;
+};
+
+/// Parses and validates a job file. Throws JobError.
+Job load_job(const std::string& path);
+/// Parses and validates job text; `name` is the file name used in messages. Throws JobError.
+Job parse_job(const std::string& text, const std::string& name);
+
+}  // namespace phistar::io
