@@ -48,6 +48,12 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
                               e.what())
                      .what());
     return kBadInput;
+  } catch (const engine::JammedError& e) {
+    std::fprintf(stderr, "error: %s\n",
+                 io::JobError(job.file, job.line_of("agitation.phi"), "agitation.phi", std::to_string(job.agitation.phi),
+                              e.what())
+                     .what());
+    return kBadInput;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: %s\n",
                  io::JobError(job.file, job.line_of("system.n"), "system.n", std::to_string(job.system.n), e.what()).what());

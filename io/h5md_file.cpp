@@ -102,12 +102,23 @@ std::vector<T> read_vector(hid_t file, const std::string& path, hid_t mem_type, 
   return v;
 }
 
+template <typename T>
+T read_scalar(hid_t file, const std::string& path, hid_t mem_type, const std::string& file_name) {
+  Handle set = open_dataset(file, path, file_name);
+  Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
+  if (H5Sget_simple_extent_type(space) != H5S_SCALAR) throw std::runtime_error(file_name + ": " + path + " is not a scalar");
+  T v{};
+  check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), "read " + path);
+  return v;
+}
+
 std::string read_string_dataset(hid_t file, const std::string& path, const std::string& file_name) {
   Handle set = open_dataset(file, path, file_name);
   Handle type(H5Dget_type(set), H5Tclose, "get type");
   char* p = nullptr;
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
   check(H5Tset_size(mem, H5T_VARIABLE), "size string type");
+  check(H5Tset_cset(mem, H5Tget_cset(type)), "set string encoding");
   check(H5Dread(set, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "read " + path);
   std::string s = p ? p : "";
   Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
@@ -224,14 +235,14 @@ SeedFile read_seed_file(const std::string& path) {
   s.species = read_vector<std::int32_t>(file, "/particles/all/species", H5T_NATIVE_INT32, n, 1, path);
   s.id = read_vector<std::int64_t>(file, "/particles/all/id", H5T_NATIVE_INT64, n, 1, path);
   f.job_text = read_string_dataset(file, "/parameters/job", path);
-  f.ranks = read_vector<int>(file, "/parameters/ranks", H5T_NATIVE_INT, 0, 0, path).at(0);
+  f.ranks = read_scalar<int>(file, "/parameters/ranks", H5T_NATIVE_INT, path);
   Handle obs(H5Gopen2(file, "/observables", H5P_DEFAULT), H5Gclose, "open /observables");
   H5G_info_t info;
   check(H5Gget_info(obs, &info), "list /observables");
   for (hsize_t k = 0; k < info.nlinks; ++k) {
     char name[256];
     H5Lget_name_by_idx(obs, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
-    f.observables[name] = read_vector<double>(file, std::string("/observables/") + name, H5T_NATIVE_DOUBLE, 0, 0, path).at(0);
+    f.observables[name] = read_scalar<double>(file, std::string("/observables/") + name, H5T_NATIVE_DOUBLE, path);
   }
   return f;
 }

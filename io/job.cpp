@@ -2,6 +2,7 @@
 #include "job.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -19,19 +20,22 @@ namespace {
 
 const double kFccMax = std::numbers::pi / (3.0 * std::numbers::sqrt2);
 
-std::string render(const toml::node& n) {
-  std::ostringstream s;
-  if (n.is_table()) s << "{table}";
-  else if (auto a = n.as_array()) s << *a;
-  else n.visit([&](auto&& v) { s << v; });
-  return s.str();
+/// Shortest text that reads back as the same double (0.05, not 0.050000000000000003).
+std::string fmt(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+/// A value as the user wrote it, for messages.
+std::string render(const toml::node& n) {
+  if (n.is_table()) return "{table}";
+  if (auto f = n.value_exact<double>()) return fmt(*f);
+  if (auto s = n.value_exact<std::string>()) return "\"" + *s + "\"";
+  std::ostringstream out;
+  if (auto a = n.as_array()) out << *a;
+  else n.visit([&](auto&& v) { out << v; });
+  return out.str();
 }
 
 /// One TOML table under validation: typed getters that record which keys were read, then reject the rest.
@@ -235,7 +239,9 @@ void read_agitation(const toml::table& root, Job& job) {
   const auto skin = s.number("skin", 0.0, 5.0, true, false, "neighbour-shell thickness in smallest diameters");
   const auto dilute = s.number("dilute_skin", 0.0, 5.0, false, false, "extra shell thickness × Φ at low density");
   const auto ttol = s.number("temperature_tolerance", 0.0, 1.0, true, true, "relative temperature drift before rescaling");
+  const auto zmax = s.number("max_reduced_pressure", 10.0, 1e12, false, false, "Z = PV/NkT at which a growth counts as jammed");
   s.reject_unknown();
+  if (zmax) ag.max_reduced_pressure = *zmax;
   if (tol) ag.target_tolerance = *tol;
   if (iters) ag.max_iterations = *iters;
   if (skin) ag.skin = *skin;
@@ -330,6 +336,7 @@ engine::SeedSpec Job::seed_spec(std::uint64_t sample) const {
   s.edmd.skin = agitation.skin;
   s.edmd.dilute_skin = agitation.dilute_skin;
   s.edmd.temperature_tolerance = agitation.temperature_tolerance;
+  s.edmd.max_reduced_pressure = agitation.max_reduced_pressure;
   return s;
 }
 
@@ -364,6 +371,7 @@ std::string Job::to_toml() const {
   ag.insert("skin", agitation.skin);
   ag.insert("dilute_skin", agitation.dilute_skin);
   ag.insert("temperature_tolerance", agitation.temperature_tolerance);
+  ag.insert("max_reduced_pressure", agitation.max_reduced_pressure);
   root.insert("agitation", ag);
   std::ostringstream out;
   out << toml::toml_formatter(root);

@@ -40,6 +40,7 @@ struct AgitationSection {
   double skin = engine::EdmdOptions{}.skin;
   double dilute_skin = engine::EdmdOptions{}.dilute_skin;
   double temperature_tolerance = engine::EdmdOptions{}.temperature_tolerance;
+  double max_reduced_pressure = engine::EdmdOptions{}.max_reduced_pressure;
 };
 
 struct Job {

@@ -1,1 +1,20 @@
+# SPDX-License-Identifier: MIT
+# Serial gtests (label "serial"), MPI gtests on exactly 2 ranks (label "mpi"), and end-to-end CLI checks
+# (label "integration").
+set(ENGINE_LIBS phistar_engine)
 
+phistar_serial_test(test_collision_time SOURCES unit/test_collision_time.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_event_tree SOURCES unit/test_event_tree.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_composition SOURCES unit/test_composition.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_placement SOURCES unit/test_placement.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_event_driven SOURCES unit/test_event_driven.cpp LIBS ${ENGINE_LIBS} TIMEOUT 600)
+phistar_serial_test(test_seeding SOURCES unit/test_seeding.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_job SOURCES unit/test_job.cpp LIBS phistar_io)
+phistar_serial_test(test_h5md SOURCES unit/test_h5md.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
+
+phistar_mpi_test(test_mpi_communicator RANKS 2 SOURCES mpi/test_communicator.cpp
+                 LIBS phistar_decomposition phistar_io)
+
+add_test(NAME cli_seed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:phistar>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_seed PROPERTIES LABELS "integration" TIMEOUT 300)

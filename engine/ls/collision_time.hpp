@@ -18,12 +18,9 @@ inline double collision_time(double rv, double rr, double vv, double sigma, doub
   const double B = rv - sigma * a;
   const double C = rr - sigma * sigma;
   const double A = vv - a * a;
-  if (C <= 0.0) {
-    if (B < 0.0) return 0.0;  // overlapped by round-off and still closing: collide now
-    // Touching and separating: growth faster than the relative speed brings them back at the second root.
-    if (A < 0.0) return (-B - std::sqrt(B * B - A * C)) / A;
-    return kNever;
-  }
+  // Overlapped (by round-off) and closing: collide now. Overlapped and opening (B ≥ 0) implies |v| > a, so the
+  // pair separates for good.
+  if (C <= 0.0) return B < 0.0 ? 0.0 : kNever;
   if (B >= 0.0 && A >= 0.0) return kNever;  // receding and outrunning the growth
   const double D = B * B - A * C;
   if (D < 0.0) return kNever;  // (only possible with A > 0) a near miss

@@ -22,6 +22,12 @@ inline double wrap(double d, double box, double half) {
 }
 }  // namespace
 
+JammedError::JammedError(double phi_now, double z, double target)
+    : std::runtime_error("the growth jammed at phi = " + std::to_string(phi_now) + " (Z = PV/NkT = " +
+                         std::to_string(z) + ") before reaching phi1 = " + std::to_string(target) +
+                         "; lower the target or the growth rate"),
+      phi(phi_now) {}
+
 EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
     : options_(options), box_(s.box), inv_box_(1.0 / s.box), half_box_(0.5 * s.box), n_(s.size()), tree_(s.size()) {
   if (n_ < 2) throw std::invalid_argument("event-driven dynamics needs at least two grains");
@@ -86,7 +92,9 @@ void EventDrivenMd::advance(std::size_t i) {
 }
 
 void EventDrivenMd::advance_clock(double t) {
-  kt_time_ += (t - now_) * ke_ / (1.5 * static_cast<double>(n_));
+  const double kt_dt = (t - now_) * ke_ / (1.5 * static_cast<double>(n_));
+  kt_time_ += kt_dt;
+  block_kt_time_ += kt_dt;
   now_ = t;
 }
 
@@ -166,6 +174,7 @@ void EventDrivenMd::collide(std::size_t i, std::size_t j) {
   p_[j].vx += J * inv_mass_[j] * nx, p_[j].vy += J * inv_mass_[j] * ny, p_[j].vz += J * inv_mass_[j] * nz;
   ke_ += J * (u + 0.5 * du);
   virial_ += J * r;
+  block_virial_ += J * r;
   ++count_[i], ++count_[j];
   ++counters_.collisions;
 }
@@ -299,14 +308,14 @@ double EventDrivenMd::rescale_temperature() {
   return shift;
 }
 
-void EventDrivenMd::run(double t_stop, std::uint64_t max_collisions) {
+double EventDrivenMd::run(double t_stop, std::uint64_t max_collisions) {
   const double tol = options_.temperature_tolerance;
   while (counters_.collisions < max_collisions) {
     const std::size_t i = tree_.top();
     const double t = tree_.time(i);
     if (t > t_stop) {
       advance_clock(t_stop);
-      return;
+      return 0.0;
     }
     advance_clock(t);
     const std::int32_t p = partner_[i];
@@ -321,8 +330,14 @@ void EventDrivenMd::run(double t_stop, std::uint64_t max_collisions) {
       predict(i);
       predict(static_cast<std::size_t>(p));
       if (g_ > 0.0 && std::abs(ke_ / ke_target_ - 1.0) > tol) t_stop -= rescale_temperature();  // clock re-based
+      if (counters_.collisions - block_start_ >= n_) {
+        const double z = 1.0 + block_virial_ / (3.0 * static_cast<double>(n_) * block_kt_time_);
+        block_start_ = counters_.collisions, block_virial_ = 0.0, block_kt_time_ = 0.0;
+        if (g_ > 0.0 && z > options_.max_reduced_pressure) return z;
+      }
     }
   }
+  return 0.0;
 }
 
 void EventDrivenMd::run_collisions(std::uint64_t n) {
@@ -337,8 +352,9 @@ void EventDrivenMd::grow_to(double phi) {
   check_box(s_target);
   synchronise();
   const double t_end = (s_target - s_ref_) / g_;
-  run(t_end, UINT64_MAX);
+  const double jammed_z = run(t_end, UINT64_MAX);
   synchronise();
+  if (jammed_z > 0.0) throw JammedError(packing_fraction(), jammed_z, phi);
   s_ref_ = s_target;  // exact end point, free of the rounding of s_ref + g·t
 }
 

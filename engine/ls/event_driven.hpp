@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "hard_sphere_state.hpp"
@@ -33,6 +34,16 @@ struct EdmdOptions {
   double skin = 0.2;
   double dilute_skin = 0.1;
   double temperature_tolerance = 0.05;  ///< rescale velocities when |T/T0 − 1| exceeds this (growth only)
+  /// A growth whose collision-virial Z (over the last N collisions) exceeds this has jammed: Φ1 is beyond the
+  /// jamming density reachable at this rate, and grow_to throws JammedError instead of grinding forever.
+  double max_reduced_pressure = 1e4;
+};
+
+/// Thrown by grow_to when the packing jams before the target Φ (see EdmdOptions::max_reduced_pressure).
+class JammedError : public std::runtime_error {
+ public:
+  JammedError(double phi, double z, double target);
+  double phi;
 };
 
 struct EdmdCounters {
@@ -107,7 +118,8 @@ class EventDrivenMd {
   /// Brings every particle to now and re-bases the clock to 0; returns the old now.
   double synchronise();
   double rescale_temperature();
-  void run(double t_stop, std::uint64_t max_collisions);
+  /// Runs events up to t_stop or max_collisions; returns the block Z when a growth jams (> max), else 0.
+  double run(double t_stop, std::uint64_t max_collisions);
   void check_box(double scale) const;
 
   EdmdOptions options_;
@@ -135,6 +147,9 @@ class EventDrivenMd {
   double ke_, ke_target_;
   // collision virial window
   double virial_ = 0.0, kt_time_ = 0.0;
+  // jam detector: the same sums over the current block of N collisions
+  double block_virial_ = 0.0, block_kt_time_ = 0.0;
+  std::uint64_t block_start_ = 0;
   EdmdCounters counters_;
 };
 

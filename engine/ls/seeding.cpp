@@ -73,8 +73,16 @@ SeedReport run_seeding(const SeedSpec& spec) {
     double prev_gamma = 0.0, prev_n = 0.0;
     r.iterations = 0;
     for (int it = 0; it < spec.max_iterations; ++it) {
-      Agitated a = agitate(start, spec, gamma);
       ++r.iterations;
+      Agitated a;
+      try {
+        a = agitate(start, spec, gamma);
+      } catch (const JammedError&) {
+        // Too fast to reach Φ1 at all: slower growth packs denser before jamming.
+        if (it + 1 == spec.max_iterations && best_error == INFINITY) throw;
+        gamma /= 3.0;
+        continue;
+      }
       const double n = a.ncoll;
       const double error = std::abs(n / target - 1.0);
       if (error < best_error) best_error = error, best = std::move(a), r.growth_rate = gamma;

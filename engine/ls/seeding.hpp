@@ -48,7 +48,8 @@ struct SeedReport {
   double agitation_seconds = 0.0; ///< wall time of the kept run's agitation
 };
 
-/// Places the grains (throws PlacementError when impossible) and agitates them as the spec says.
+/// Places the grains (throws PlacementError when impossible) and agitates them as the spec says; throws
+/// JammedError when the growth cannot reach Φ1 (in target mode: only if every rate tried jams).
 SeedReport run_seeding(const SeedSpec& spec);
 
 /// Placement only: the state agitation starts from (velocities at kT = 1).

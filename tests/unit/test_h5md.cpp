@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// Seed files: bit-for-bit round trip, the documented H5MD paths, atomic writes and clear read errors.
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "h5md_file.hpp"
+#include "ls/seeding.hpp"
+
+namespace fs = std::filesystem;
+using namespace phistar;
+
+namespace {
+io::SeedFile sample_file() {
+  engine::SeedSpec spec;
+  spec.composition = engine::binary_composition(300, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.5, spec.growth_rate = 0.05;
+  engine::SeedReport r = engine::run_seeding(spec);
+  io::SeedFile f;
+  f.state = r.state;
+  f.observables = {{"packing_fraction", r.packing_fraction}, {"collisions_per_particle", r.collisions_per_particle},
+                   {"reduced_pressure", r.reduced_pressure}};
+  f.job_text = "[job]\nname = \"t\"\n";
+  return f;
+}
+
+std::string temp_path(const char* name) { return (fs::temp_directory_path() / (std::to_string(getpid()) + name)).string(); }
+
+bool exists(hid_t file, const char* path) { return H5Lexists(file, path, H5P_DEFAULT) > 0; }
+}  // namespace
+
+TEST(SeedFile, RoundTripIsBitwise) {
+  const io::SeedFile f = sample_file();
+  const std::string path = temp_path("rt.h5");
+  io::write_seed_file(path, f);
+  const io::SeedFile g = io::read_seed_file(path);
+  ASSERT_EQ(g.state.size(), f.state.size());
+  EXPECT_EQ(std::memcmp(&g.state.box, &f.state.box, sizeof(double)), 0);
+  for (std::size_t i = 0; i < f.state.size(); ++i) {
+    EXPECT_EQ(std::memcmp(g.state.position[i].data(), f.state.position[i].data(), 3 * sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(g.state.velocity[i].data(), f.state.velocity[i].data(), 3 * sizeof(double)), 0);
+  }
+  EXPECT_EQ(g.state.diameter, f.state.diameter);
+  EXPECT_EQ(g.state.species, f.state.species);
+  EXPECT_EQ(g.state.id, f.state.id);
+  EXPECT_EQ(g.observables, f.observables);
+  EXPECT_EQ(g.job_text, f.job_text);
+  std::remove(path.c_str());
+}
+
+TEST(SeedFile, H5mdLayout) {
+  const std::string path = temp_path("layout.h5");
+  io::write_seed_file(path, sample_file());
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  for (const char* p : {"/h5md", "/h5md/creator", "/h5md/author", "/particles/all/box", "/particles/all/box/edges",
+                        "/particles/all/position", "/particles/all/velocity", "/particles/all/diameter",
+                        "/particles/all/species", "/particles/all/id", "/observables/packing_fraction",
+                        "/observables/collisions_per_particle", "/observables/reduced_pressure", "/parameters/job"})
+    EXPECT_TRUE(exists(file, p)) << p;
+  int version[2] = {0, 0};
+  const hid_t attr = H5Aopen(H5Gopen2(file, "/h5md", H5P_DEFAULT), "version", H5P_DEFAULT);
+  H5Aread(attr, H5T_NATIVE_INT, version);
+  EXPECT_EQ(version[0], 1);
+  EXPECT_EQ(version[1], 1);
+  H5Aclose(attr);
+  const hid_t box = H5Gopen2(file, "/particles/all/box", H5P_DEFAULT);
+  EXPECT_GT(H5Aexists(box, "boundary"), 0);
+  EXPECT_GT(H5Aexists(box, "dimension"), 0);
+  H5Gclose(box);
+  H5Fclose(file);
+  std::remove(path.c_str());
+}
+
+TEST(SeedFile, WritesAtomicallyAndRejectsMissingDirectory) {
+  const std::string path = temp_path("atomic.h5");
+  io::write_seed_file(path, sample_file());
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    EXPECT_EQ(e.path().string().find(path + ".tmp"), std::string::npos) << "temporary left behind: " << e.path();
+  EXPECT_THROW(io::check_writable("/nonexistent-dir/x.h5"), std::runtime_error);
+  EXPECT_NO_THROW(io::check_writable(path));
+  std::remove(path.c_str());
+}
+
+TEST(SeedFile, ReadErrorsNameTheProblem) {
+  const std::string path = temp_path("bad.h5");
+  { std::FILE* f = std::fopen(path.c_str(), "w"); std::fputs("not hdf5", f); std::fclose(f); }
+  try {
+    io::read_seed_file(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+  std::remove(path.c_str());
+}

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// The seeding stage end to end: reproducible per (seed, sample), independent samples, target collisions met,
+// output in the units of PROTOCOL.md §3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ls/diagnostics.hpp"
+#include "ls/seeding.hpp"
+
+using namespace phistar::engine;
+
+namespace {
+SeedSpec small_binary() {
+  SeedSpec s;
+  s.composition = binary_composition(700, 3.0, 0.5);
+  s.phi0 = 0.05;
+  s.phi1 = 0.66;
+  s.growth_rate = 0.02;
+  return s;
+}
+}  // namespace
+
+TEST(Seeding, ReproducibleAndIndependentSamples) {
+  SeedSpec spec = small_binary();
+  const SeedReport a = run_seeding(spec), b = run_seeding(spec);
+  ASSERT_EQ(a.state.size(), b.state.size());
+  for (std::size_t i = 0; i < a.state.size(); ++i) ASSERT_EQ(a.state.position[i], b.state.position[i]);
+  spec.stream = 1;
+  const SeedReport c = run_seeding(spec);
+  EXPECT_NE(a.state.position[0], c.state.position[0]);
+}
+
+TEST(Seeding, UnitsOfTheProtocol) {
+  const SeedReport r = run_seeding(small_binary());
+  double dmin = 1e300, dmax = 0.0;
+  for (double d : r.state.diameter) dmin = std::min(dmin, d), dmax = std::max(dmax, d);
+  EXPECT_DOUBLE_EQ(dmin, 1.0);
+  EXPECT_NEAR(dmax, 3.0, 1e-12);
+  EXPECT_NEAR(r.state.packing_fraction(), 0.66, 1e-12);
+  const auto m = r.state.masses();
+  double twice_ke = 0.0;
+  for (std::size_t i = 0; i < r.state.size(); ++i)
+    for (double v : r.state.velocity[i]) twice_ke += m[i] * v * v;
+  EXPECT_NEAR(twice_ke / (3.0 * r.state.size()), 1.0, 1e-12);
+  EXPECT_GE(min_gap(r.state), -1e-10);
+}
+
+TEST(Seeding, HitsCollisionTarget) {
+  SeedSpec spec = small_binary();
+  spec.growth_rate = 0.0;
+  spec.collisions_per_grain = 300;
+  const SeedReport r = run_seeding(spec);
+  EXPECT_NEAR(r.collisions_per_particle / 300.0, 1.0, spec.target_tolerance);
+  EXPECT_GT(r.growth_rate, 0.0);
+  EXPECT_LE(r.iterations, spec.max_iterations);
+}
+
+TEST(Seeding, MixingAtFixedPhi) {
+  SeedSpec spec;
+  spec.composition = binary_composition(500, 3.0, 0.0);
+  spec.placement = PlacementKind::fcc;
+  spec.phi0 = 0.45;
+  spec.mode = AgitationMode::mix;
+  spec.collisions_per_grain = 20;
+  const SeedReport r = run_seeding(spec);
+  EXPECT_NEAR(r.packing_fraction, 0.45, 1e-14);
+  EXPECT_NEAR(r.collisions_per_particle, 20.0, 0.01);
+}
