@@ -2,7 +2,7 @@
 /// Collisions per CPU-second of the seeding stage on one core (issue #2 benchmark), for the three cases:
 ///   mono-growth:   N = 4000 one size, LS 0.05 → 0.60, ~1000 collisions per grain
 ///   binary-growth: N = 2916, p = 0.5, D/d = 3, LS 0.05 → 0.68, ~860 collisions per grain
-///   mono-elastic:  N = 4000 one size at Φ = 0.45 (FCC melted first), 200 collisions per grain
+///   mono-elastic:  N = 4000 one size at Φ = 0.45 (from FCC), 200 collisions per grain (collisions / N)
 /// Usage: bench_ls [case ...] [--skin S] [--dilute-skin S] [--gamma G] [--repeat R]. Prints one line per case; the figure is
 /// collisions / CPU time of the agitation alone (placement excluded).
 #include <cstdio>
@@ -29,7 +29,7 @@ void run_case(const std::string& name, double skin, double dilute, double gamma_
     spec.phi0 = 0.05, spec.phi1 = 0.60, gamma = 0.0049;
   } else if (name == "binary-growth") {
     spec.composition = binary_composition(2916, 3.0, 0.5);
-    spec.phi0 = 0.05, spec.phi1 = 0.68, gamma = 0.0067;
+    spec.phi0 = 0.05, spec.phi1 = 0.68, gamma = 0.0045;
   } else if (name == "mono-elastic") {
     spec.composition = binary_composition(4000, 3.0, 0.0);
     spec.placement = PlacementKind::fcc, spec.phi0 = 0.45, spec.mode = AgitationMode::mix;
@@ -44,7 +44,7 @@ void run_case(const std::string& name, double skin, double dilute, double gamma_
     EventDrivenMd md(start, spec.edmd);
     const double t0 = cpu_seconds();
     if (spec.mode == AgitationMode::mix) {
-      md.run_collisions(static_cast<std::uint64_t>(200.0 * 4000 / 2));
+      md.run_collisions(static_cast<std::uint64_t>(200.0 * 4000));
     } else {
       md.set_growth_rate(gamma);
       md.grow_to(spec.phi1);

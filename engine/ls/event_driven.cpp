@@ -384,7 +384,7 @@ double EventDrivenMd::momentum_scale() const {
 }
 
 double EventDrivenMd::collisions_per_particle() const {
-  return 2.0 * static_cast<double>(counters_.collisions) / static_cast<double>(n_);
+  return static_cast<double>(counters_.collisions) / static_cast<double>(n_);
 }
 
 double EventDrivenMd::mean_neighbours() const {

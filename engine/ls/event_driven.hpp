@@ -74,7 +74,7 @@ class EventDrivenMd {
   /// Σ m |v| (the scale against which momentum conservation is judged).
   double momentum_scale() const;
   std::uint64_t collisions() const { return counters_.collisions; }
-  /// Mean number of collisions each grain took part in: 2 × collisions / N.
+  /// Collisions per grain in the convention of LS codes: collisions / N (each grain takes part in twice as many).
   double collisions_per_particle() const;
   const EdmdCounters& counters() const { return counters_; }
   /// Mean length of the neighbour lists (a cost indicator for benchmarks).

@@ -28,7 +28,7 @@ Agitated agitate(const HardSphereState& start, const SeedSpec& spec, double gamm
   EventDrivenMd md(start, spec.edmd);
   const auto n = static_cast<double>(start.size());
   if (spec.mode == AgitationMode::mix) {
-    const auto total = static_cast<std::uint64_t>(std::llround(spec.collisions_per_grain * n / 2.0));
+    const auto total = static_cast<std::uint64_t>(std::llround(spec.collisions_per_grain * n));
     md.run_collisions(total / 2);
     md.reset_virial();
     md.run_collisions(total - total / 2);
