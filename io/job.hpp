@@ -24,19 +24,20 @@ struct SystemSection {
   bool explicit_species = false;
 };
 
+// Defaults are the engine's (SeedSpec, EdmdOptions): one place for each value.
 struct PlacementSection {
-  engine::PlacementKind kind = engine::PlacementKind::random;
-  double phi = 0.05;
-  std::int64_t max_failures = 1000000;
+  engine::PlacementKind kind = engine::SeedSpec{}.placement;
+  double phi = 0.0;  ///< required
+  std::int64_t max_failures = engine::SeedSpec{}.max_failures;
 };
 
 struct AgitationSection {
-  engine::AgitationMode mode = engine::AgitationMode::grow;
-  double phi = 0.0;                    ///< grow: Φ1
+  engine::AgitationMode mode = engine::SeedSpec{}.mode;
+  double phi = 0.0;                    ///< grow: Φ1 (required)
   double growth_rate = 0.0;            ///< grow: γ (0 = chosen from collisions_per_grain)
   double collisions_per_grain = 0.0;   ///< mix: length; grow: target when growth_rate is not given
-  double target_tolerance = 0.05;
-  std::int64_t max_iterations = 6;
+  double target_tolerance = engine::SeedSpec{}.target_tolerance;
+  std::int64_t max_iterations = engine::SeedSpec{}.max_iterations;
   double skin = engine::EdmdOptions{}.skin;
   double dilute_skin = engine::EdmdOptions{}.dilute_skin;
   double temperature_tolerance = engine::EdmdOptions{}.temperature_tolerance;

@@ -216,8 +216,9 @@ void EventDrivenMd::rebuild_grid(std::size_t k) {
   g.max_shell = 0.0;
   for (std::size_t i = 0; i < n_; ++i)
     if (static_cast<std::size_t>(species_[i]) == k) g.max_shell = std::max(g.max_shell, shell_[i]);
-  // 5 % head-room so that growth does not force a rebuild at the next shell event.
-  g.n = std::max(1, static_cast<int>(std::floor(box_ / (2.0 * g.max_shell * 1.05))));
+  // Cells of one shell radius (searched ±2, corners skipped) scan ~40 % less volume than cells of one shell
+  // diameter (±1). 5 % head-room so that growth does not force a rebuild at the next shell event.
+  g.n = std::max(1, static_cast<int>(std::floor(box_ / (g.max_shell * 1.05))));
   g.cell = box_ / g.n;
   g.cells.assign(static_cast<std::size_t>(g.n) * g.n * g.n, {});
   for (std::size_t i = 0; i < n_; ++i)
@@ -227,20 +228,40 @@ void EventDrivenMd::rebuild_grid(std::size_t k) {
 
 void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
   const double ci[3] = {cx_[i], cy_[i], cz_[i]};
+  constexpr int kMaxSpan = 64;
   for (const Grid& g : grids_) {
     if (g.cells.empty()) continue;
-    const int reach = static_cast<int>(std::ceil((shell_[i] + g.max_shell) / g.cell));
-    int lo[3], hi[3], home[3];
+    const double range = shell_[i] + g.max_shell;
+    const int reach = static_cast<int>(std::ceil(range / g.cell));
+    // Per dimension: the wrapped cell coordinates to visit and the squared distance from c_i to each slab, so
+    // that cells beyond `range` (the corners of the block) are skipped without a modulo in the inner loops.
+    int cell[3][kMaxSpan];
+    double gap2[3][kMaxSpan];
+    int span = 0;
     for (int d = 0; d < 3; ++d) {
-      home[d] = std::min(g.n - 1, static_cast<int>(ci[d] * inv_box_ * g.n));
-      if (2 * reach + 1 >= g.n) lo[d] = 0, hi[d] = g.n - 1, home[d] = 0;  // visit every cell once
-      else lo[d] = -reach, hi[d] = reach;
+      const int home = std::min(g.n - 1, static_cast<int>(ci[d] * inv_box_ * g.n));
+      const bool all = 2 * reach + 1 >= g.n || 2 * reach + 1 > kMaxSpan;
+      span = all ? g.n : 2 * reach + 1;
+      for (int k = 0; k < span; ++k) {
+        const int off = all ? k - home : k - reach;  // offset from the home cell, unwrapped
+        int c = home + off;
+        c += c < 0 ? g.n : 0;
+        c -= c >= g.n ? g.n : 0;
+        cell[d][k] = c;
+        const double lo = (home + off) * g.cell - ci[d], hi = lo + g.cell;  // slab relative to c_i
+        const double gap = all ? 0.0 : (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0));
+        gap2[d][k] = gap * gap;
+      }
     }
-    for (int a = lo[0]; a <= hi[0]; ++a)
-      for (int b = lo[1]; b <= hi[1]; ++b)
-        for (int c = lo[2]; c <= hi[2]; ++c) {
-          const int ca = (home[0] + a + g.n) % g.n, cb = (home[1] + b + g.n) % g.n, cc = (home[2] + c + g.n) % g.n;
-          for (const Grid::Entry& e : g.cells[(ca * g.n + cb) * g.n + cc]) {
+    const double range2 = range * range;
+    for (int a = 0; a < span; ++a)
+      for (int b = 0; b < span; ++b) {
+        const double ab = gap2[0][a] + gap2[1][b];
+        if (ab > range2) continue;
+        const int row = (cell[0][a] * g.n + cell[1][b]) * g.n;
+        for (int c = 0; c < span; ++c) {
+          if (ab + gap2[2][c] > range2) continue;
+          for (const Grid::Entry& e : g.cells[row + cell[2][c]]) {
             const std::uint32_t j = e.id;
             if (j == i || (only_higher && j < i)) continue;
             const double dx = wrap(e.x - ci[0], box_, half_box_), dy = wrap(e.y - ci[1], box_, half_box_),
@@ -252,6 +273,7 @@ void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
             }
           }
         }
+      }
   }
 }
 
@@ -289,7 +311,7 @@ void EventDrivenMd::rebuild_shell(std::size_t i) {
   shell_[i] = 0.5 * base_[i] * scale_at(now_) + skin_now();
   grid_insert(i);
   Grid& g = grids_[species_[i]];
-  if (2.0 * g.max_shell > g.cell) rebuild_grid(static_cast<std::size_t>(species_[i]));
+  if (g.max_shell > g.cell) rebuild_grid(static_cast<std::size_t>(species_[i]));
   link_neighbours_of(i, false);
   ++counters_.shell_rebuilds;
 }
