@@ -5,7 +5,7 @@
 /// (collision_time.hpp). Each sphere lives in a *neighbour shell* — a sphere of radius R_i = r_i + δ around a
 /// fixed centre — and only pairs whose shells overlap can collide before one of them leaves its shell
 /// (Donev, Torquato & Stillinger 2005). Shell exit is an event like a collision; it rebuilds that particle's
-/// shell and its symmetric neighbour list from per-species cell grids (cell ≥ one shell diameter of that
+/// shell and its symmetric neighbour list from per-species cell grids (cell ≥ one shell radius of that
 /// species), so a small grain never scans large-grain-sized cells full of small grains: the 1:3 mixture costs
 /// about what one size costs. Each particle holds one event (EventTree); an event whose partner has collided
 /// since is detected by the partner's collision counter and simply re-predicted (lazy invalidation). Positions
