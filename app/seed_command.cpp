@@ -32,32 +32,24 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
   try {
     job = io::load_job(job_path);
     io::check_writable(output);
-  } catch (const io::JobError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kBadInput;
-  } catch (const std::runtime_error& e) {
+  } catch (const std::runtime_error& e) {  // JobError, or an unwritable output path
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;
   }
+  // Failures of the stage that trace back to one job key are reported against that key's line.
+  auto blame = [&](const std::string& key, const std::string& value, const char* what) {
+    std::fprintf(stderr, "error: %s\n", io::JobError(job.file, job.line_of(key), key, value, what).what());
+    return kBadInput;
+  };
   engine::SeedReport r;
   try {
     r = engine::run_seeding(job.seed_spec(sample));
   } catch (const engine::PlacementError& e) {
-    std::fprintf(stderr, "error: %s\n",
-                 io::JobError(job.file, job.line_of("placement.phi"), "placement.phi", std::to_string(job.placement.phi),
-                              e.what())
-                     .what());
-    return kBadInput;
+    return blame("placement.phi", std::to_string(job.placement.phi), e.what());
   } catch (const engine::JammedError& e) {
-    std::fprintf(stderr, "error: %s\n",
-                 io::JobError(job.file, job.line_of("agitation.phi"), "agitation.phi", std::to_string(job.agitation.phi),
-                              e.what())
-                     .what());
-    return kBadInput;
+    return blame("agitation.phi", std::to_string(job.agitation.phi), e.what());
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "error: %s\n",
-                 io::JobError(job.file, job.line_of("system.n"), "system.n", std::to_string(job.system.n), e.what()).what());
-    return kBadInput;
+    return blame("system.n", std::to_string(job.system.n), e.what());
   }
   io::SeedFile f;
   f.state = std::move(r.state);

@@ -140,9 +140,14 @@ Section section(const toml::table& root, const std::string& name, Job& job) {
   return Section(n->as_table(), name, job, line);
 }
 
+Section required_section(const toml::table& root, const std::string& name, Job& job, const std::string& hint) {
+  Section s = section(root, name, job);
+  if (!s.present()) throw JobError(job.file, 1, name, "", "missing table [" + name + "] (" + hint + ")");
+  return s;
+}
+
 void read_system(const toml::table& root, Job& job) {
-  Section s = section(root, "system", job);
-  if (!s.present()) throw JobError(job.file, 1, "system", "", "missing table [system] (give n, or [[system.species]])");
+  Section s = required_section(root, "system", job, "give n, or [[system.species]]");
   auto& sys = job.system;
   const toml::node* species = s.take("species");
   const auto n = s.integer("n", 2, 100000000, "total number of grains");
@@ -202,8 +207,7 @@ void read_system(const toml::table& root, Job& job) {
 }
 
 void read_placement(const toml::table& root, Job& job) {
-  Section s = section(root, "placement", job);
-  if (!s.present()) throw JobError(job.file, 1, "placement", "", "missing table [placement] (kind, phi)");
+  Section s = required_section(root, "placement", job, "kind, phi");
   auto& pl = job.placement;
   const auto kind = s.choice("kind", {"random", "fcc"});
   if (kind) pl.kind = *kind == "fcc" ? engine::PlacementKind::fcc : engine::PlacementKind::random;
@@ -226,8 +230,7 @@ void read_placement(const toml::table& root, Job& job) {
 }
 
 void read_agitation(const toml::table& root, Job& job) {
-  Section s = section(root, "agitation", job);
-  if (!s.present()) throw JobError(job.file, 1, "agitation", "", "missing table [agitation] (mode = \"grow\" or \"mix\")");
+  Section s = required_section(root, "agitation", job, "mode = \"grow\" or \"mix\"");
   auto& ag = job.agitation;
   const auto mode = s.choice("mode", {"grow", "mix"});
   if (mode) ag.mode = *mode == "mix" ? engine::AgitationMode::mix : engine::AgitationMode::grow;
