@@ -45,9 +45,9 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
   try {
     r = engine::run_seeding(job.seed_spec(sample));
   } catch (const engine::PlacementError& e) {
-    return blame("placement.phi", std::to_string(job.placement.phi), e.what());
+    return blame("placement.phi", io::format_number(job.placement.phi), e.what());
   } catch (const engine::JammedError& e) {
-    return blame("agitation.phi", std::to_string(job.agitation.phi), e.what());
+    return blame("agitation.phi", io::format_number(job.agitation.phi), e.what());
   } catch (const std::invalid_argument& e) {
     return blame("system.n", std::to_string(job.system.n), e.what());
   }

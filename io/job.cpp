@@ -2,7 +2,6 @@
 #include "job.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -20,12 +19,7 @@ namespace {
 
 const double kFccMax = std::numbers::pi / (3.0 * std::numbers::sqrt2);
 
-/// Shortest text that reads back as the same double (0.05, not 0.050000000000000003).
-std::string fmt(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string fmt(double v) { return format_number(v); }
 
 /// A value as the user wrote it, for messages.
 std::string render(const toml::node& n) {

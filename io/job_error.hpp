@@ -3,10 +3,18 @@
 /// Everything that rejects input throws this; the application prints what() and exits with status 2.
 #pragma once
 
+#include <charconv>
 #include <stdexcept>
 #include <string>
 
 namespace phistar::io {
+
+/// Shortest text that reads back as the same double (0.05, not 0.050000000000000003), for messages.
+inline std::string format_number(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 
 class JobError : public std::runtime_error {
  public:

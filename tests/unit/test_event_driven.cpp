@@ -67,6 +67,20 @@ TEST(Growth, EndsExactlyAtPhi1WithoutOverlap) {
   }
 }
 
+TEST(Growth, AnyNumberOfSpecies) {
+  // Three sizes (1, 1.6, 2.5): per-species grids must find every cross-species neighbour.
+  Composition c;
+  c.species = {{1.0, 300}, {1.6, 80}, {2.5, 20}};
+  Rng rng(71, 0);
+  HardSphereState s = place_random(c, 0.05, rng, 1000000);
+  assign_velocities(s, rng);
+  EventDrivenMd md(s, {});
+  md.set_growth_rate(0.02);
+  md.grow_to(0.62);
+  EXPECT_NEAR(md.packing_fraction(), 0.62, 1e-12);
+  EXPECT_GE(min_gap(md.state()), -1e-10);
+}
+
 TEST(Growth, JammingBeforePhi1IsReported) {
   // At γ = 0.01 this sample jams near Φ ≈ 0.698 (Z diverges); 0.70 is out of reach and must not hang.
   EventDrivenMd md(random_state(700, 0.5, 0.05, 31), {});
