@@ -6,7 +6,10 @@ add_library(phistar_engine
   ls/placement.cpp
   ls/event_driven.cpp
   ls/seeding.cpp
-  ls/diagnostics.cpp)
+  ls/diagnostics.cpp
+  dem/dem_particles.cpp
+  dem/neighbour_list.cpp
+  dem/contact_forces.cpp)
 target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)
 target_compile_options(phistar_engine PRIVATE -Wall -Wextra -Wpedantic)

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+/// Contact forces and the contact part of the stress tensor, for the owned grains of a DemParticles set.
+/// Each owned grain sums its own contacts over its full neighbour list, in partner-gid order, so its force is a
+/// fixed sequence of floating-point additions whatever the decomposition; each pair therefore adds half of its
+/// f n ⊗ l to the stress from each side (σ = (1/V) Σ_c f_c n_c ⊗ l_c, compression positive).
+/// The relative velocity of a pair includes the affine part ε̇ ∘ l of the deforming cell.
+/// Cost: one pass over the lists; ~60 flops per listed pair, a square root per touching pair.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "dem/contact_law.hpp"
+#include "dem/dem_particles.hpp"
+#include "dem/neighbour_list.hpp"
+
+namespace phistar::engine::dem {
+
+struct ContactSums {
+  Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();  ///< contact stress (1/V) Σ f n ⊗ l of the owned grains' halves
+  std::size_t contacts = 0;                          ///< touching pairs seen from owned grains (each pair twice)
+  double max_overlap = 0.0;                          ///< largest h / (2 r_min of the pair)
+};
+
+/// Overwrites p.force for the owned grains and returns the sums.
+ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
+                                   const ContactLaw& law);
+
+/// Kinetic stress (1/V) Σ m u ⊗ u of the owned grains.
+Eigen::Matrix3d kinetic_stress(const DemParticles& p, const PeriodicCell& cell);
+
+}  // namespace phistar::engine::dem

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#include "dem/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace phistar::engine::dem {
+
+void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell) {
+  const std::size_t n = p.size();
+  // One bin grid per species, bins ≥ (species diameter + skin) in every direction.
+  std::map<std::int32_t, double> species_radius;
+  for (std::size_t i = 0; i < n; ++i) species_radius[p.species[i]] = std::max(species_radius[p.species[i]], p.radius[i]);
+  struct Grid {
+    double radius;
+    int nb[3];
+    std::vector<std::vector<std::uint32_t>> bins;
+  };
+  std::map<std::int32_t, Grid> grids;
+  max_radius_ = 0.0;
+  for (const auto& [sp, r] : species_radius) {
+    Grid g;
+    g.radius = r;
+    for (int k = 0; k < 3; ++k) g.nb[k] = std::max(1, static_cast<int>(std::floor(cell.length[k] / (2.0 * r + skin_))));
+    g.bins.resize(static_cast<std::size_t>(g.nb[0]) * g.nb[1] * g.nb[2]);
+    grids.emplace(sp, std::move(g));
+    max_radius_ = std::max(max_radius_, r);
+  }
+  auto bin_of = [](const Grid& g, const Vec3& s, int k) { return std::min(g.nb[k] - 1, static_cast<int>(s[k] * g.nb[k])); };
+  for (std::size_t j = 0; j < n; ++j) {
+    Grid& g = grids.at(p.species[j]);
+    g.bins[(static_cast<std::size_t>(bin_of(g, p.s[j], 0)) * g.nb[1] + bin_of(g, p.s[j], 1)) * g.nb[2] + bin_of(g, p.s[j], 2)]
+        .push_back(static_cast<std::uint32_t>(j));
+  }
+  offset_.assign(p.owned + 1, 0);
+  partner_.clear();
+  std::vector<std::uint32_t> found;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    found.clear();
+    for (const auto& [sp, g] : grids) {
+      int lo[3], hi[3], home[3];
+      for (int k = 0; k < 3; ++k) {
+        const double cutoff = p.radius[i] + g.radius + skin_;
+        const int reach = static_cast<int>(std::ceil(cutoff / (cell.length[k] / g.nb[k])));
+        home[k] = bin_of(g, p.s[i], k);
+        if (2 * reach + 1 >= g.nb[k]) lo[k] = -home[k], hi[k] = g.nb[k] - 1 - home[k];  // every bin once
+        else lo[k] = -reach, hi[k] = reach;
+      }
+      for (int a = lo[0]; a <= hi[0]; ++a)
+        for (int b = lo[1]; b <= hi[1]; ++b)
+          for (int c = lo[2]; c <= hi[2]; ++c) {
+            const int ba = (home[0] + a + g.nb[0]) % g.nb[0], bb = (home[1] + b + g.nb[1]) % g.nb[1],
+                      bc = (home[2] + c + g.nb[2]) % g.nb[2];
+            for (std::uint32_t j : g.bins[(static_cast<std::size_t>(ba) * g.nb[1] + bb) * g.nb[2] + bc]) {
+              if (j == i) continue;
+              const Vec3 r = cell.separation(p.s[i], p.s[j]);
+              const double cut = p.radius[i] + p.radius[j] + skin_;
+              if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < cut * cut) found.push_back(j);
+            }
+          }
+    }
+    std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) { return p.gid[a] < p.gid[b]; });
+    partner_.insert(partner_.end(), found.begin(), found.end());
+    offset_[i + 1] = partner_.size();
+  }
+  s_at_build_.assign(p.s.begin(), p.s.begin() + static_cast<std::ptrdiff_t>(p.owned));
+  length_at_build_ = cell.length;
+  ++builds_;
+}
+
+bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const {
+  if (s_at_build_.size() != p.owned) return true;
+  double strain = 0.0;
+  for (int k = 0; k < 3; ++k) strain = std::max(strain, std::abs(cell.length[k] / length_at_build_[k] - 1.0));
+  double max_disp2 = 0.0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    // Displacement relative to the affine motion of the cell: the reduced displacement scaled by the current cell.
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      double ds = p.s[i][k] - s_at_build_[i][k];
+      ds -= std::nearbyint(ds);
+      d2 += ds * ds * cell.length[k] * cell.length[k];
+    }
+    max_disp2 = std::max(max_disp2, d2);
+  }
+  return 2.0 * std::sqrt(max_disp2) + strain * (2.0 * max_radius_ + skin_) > skin_;
+}
+
+}  // namespace phistar::engine::dem

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+/// Verlet neighbour lists of the DEM stage: every pair within r_i + r_j + skin, *full* (each pair listed from both
+/// sides) and each grain's partners sorted by global id, so that per-grain force sums run in an order that no
+/// decomposition can change. Built from one bin grid per species (bins ≥ that species' diameter + skin): a small
+/// grain scans ±1 small-grain bins and ±1 large-grain bins, a large grain ±2–3 small-grain bins, so size ratio 3
+/// never makes small grains test each other across large-grain-sized bins.
+/// Rebuilt when the largest displacement since the build (plus the cell's deformation acting on the longest
+/// cutoff) could bring an unlisted pair into contact: 2·max|Δr| + max|ΔL/L|·(2 r_max + skin) > skin.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/dem_particles.hpp"
+
+namespace phistar::engine::dem {
+
+class NeighbourList {
+ public:
+  explicit NeighbourList(double skin) : skin_(skin) {}
+
+  /// Lists, for each owned grain, every grain (owned or ghost) within cutoff.
+  void build(const DemParticles& p, const PeriodicCell& cell);
+  /// True when motion or cell deformation since build() may have made the lists incomplete.
+  bool stale(const DemParticles& p, const PeriodicCell& cell) const;
+
+  std::size_t begin(std::size_t i) const { return offset_[i]; }
+  std::size_t end(std::size_t i) const { return offset_[i + 1]; }
+  std::uint32_t partner(std::size_t k) const { return partner_[k]; }
+  std::size_t pairs() const { return partner_.size(); }
+  std::uint64_t builds() const { return builds_; }
+  double skin() const { return skin_; }
+
+ private:
+  double skin_;
+  std::vector<std::size_t> offset_;
+  std::vector<std::uint32_t> partner_;
+  std::vector<Vec3> s_at_build_;
+  Vec3 length_at_build_{0, 0, 0};
+  double max_radius_ = 0.0;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace phistar::engine::dem

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// DEM neighbour lists and contact forces: lists complete against brute force (binary 1:3 mixture), staleness
+// detection, Newton's third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
+// contact pressure P = 2√2 f / (d − h)², i.e. f = P (d − h)² / (2√2).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "dem/contact_forces.hpp"
+#include "dem/neighbour_list.hpp"
+#include "ls/placement.hpp"
+#include "ls/seeding.hpp"
+
+using namespace phistar::engine;
+using namespace phistar::engine::dem;
+
+namespace {
+HardSphereState dense_binary() {
+  SeedSpec spec;
+  spec.composition = binary_composition(700, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.62, spec.growth_rate = 0.05;
+  return run_seeding(spec).state;
+}
+}  // namespace
+
+TEST(NeighbourList, CompleteAndSortedByGid) {
+  PeriodicCell cell;
+  DemParticles p = particles_from(dense_binary(), cell);
+  const double skin = 0.3;
+  NeighbourList list(skin);
+  list.build(p, cell);
+  std::size_t expected_pairs = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    std::set<std::int64_t> brute, listed;
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (j == i) continue;
+      const Vec3 r = cell.separation(p.s[i], p.s[j]);
+      const double cut = p.radius[i] + p.radius[j] + skin;
+      if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < cut * cut) brute.insert(p.gid[j]);
+    }
+    std::int64_t previous = -1;
+    for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
+      const std::int64_t g = p.gid[list.partner(k)];
+      EXPECT_GT(g, previous) << "partners of " << i << " not in gid order";
+      previous = g;
+      listed.insert(g);
+    }
+    ASSERT_EQ(listed, brute) << "grain " << i << " (species " << p.species[i] << ")";
+    expected_pairs += brute.size();
+  }
+  EXPECT_EQ(list.pairs(), expected_pairs);  // every pair once per side
+}
+
+TEST(NeighbourList, StaleAfterMotionOrStrain) {
+  PeriodicCell cell;
+  DemParticles p = particles_from(dense_binary(), cell);
+  NeighbourList list(0.3);
+  list.build(p, cell);
+  EXPECT_FALSE(list.stale(p, cell));
+  p.s[5][0] = PeriodicCell::wrap(p.s[5][0] + 0.1 / cell.length[0]);  // 0.1 d < skin / 2
+  EXPECT_FALSE(list.stale(p, cell));
+  p.s[5][0] = PeriodicCell::wrap(p.s[5][0] + 0.1 / cell.length[0]);  // 0.2 d > skin / 2
+  EXPECT_TRUE(list.stale(p, cell));
+  list.build(p, cell);
+  cell.length[2] *= 1.04;  // 4 % strain on the 3.3-long large–large cutoff: 0.13 < skin
+  EXPECT_FALSE(list.stale(p, cell));
+  cell.length[2] *= 1.06;  // 10 % in all: 0.34 > skin
+  EXPECT_TRUE(list.stale(p, cell));
+}
+
+TEST(ContactForces, NewtonsThirdLaw) {
+  PeriodicCell cell;
+  DemParticles p = particles_from(dense_binary(), cell);
+  for (double& L : cell.length) L *= 0.99;  // compress: every near pair now overlaps
+  NeighbourList list(0.3);
+  list.build(p, cell);
+  const ContactSums sums = compute_contact_forces(p, cell, list, ContactLaw{ContactModel::linear, 1e4, 1.0});
+  EXPECT_GT(sums.contacts, p.owned);
+  Vec3 total{0, 0, 0};
+  double scale = 0.0;
+  for (const Vec3& f : p.force)
+    for (int a = 0; a < 3; ++a) total[a] += f[a], scale += std::abs(f[a]);
+  for (double t : total) EXPECT_LT(std::abs(t), 1e-12 * scale);
+  EXPECT_NEAR(sums.stress(0, 1), sums.stress(1, 0), 1e-12 * sums.stress.trace());  // symmetric
+}
+
+TEST(ContactForces, FccCrystalUnderPressure) {
+  const double h = 1e-4;  // overlap
+  const HardSphereState fcc = place_fcc(binary_composition(500, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
+  PeriodicCell cell;
+  DemParticles p = particles_from(fcc, cell);
+  for (double& L : cell.length) L *= (1.0 - h);  // nearest-neighbour distance d − h (d = 1)
+  for (double& r : p.radius) r = 0.5;
+  for (auto& u : p.u) u = {0, 0, 0};
+  NeighbourList list(0.2);
+  list.build(p, cell);
+  for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
+    const ContactSums sums = compute_contact_forces(p, cell, list, law);
+    EXPECT_EQ(sums.contacts, 12 * p.owned);
+    const double f = law.model == ContactModel::linear ? 1e4 * h : 1e5 / 3.0 * std::pow(h, 1.5);
+    const double pressure = 2.0 * std::numbers::sqrt2 * f / ((1.0 - h) * (1.0 - h));
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(sums.stress(a, a) / pressure, 1.0, 1e-9);
+      for (int b = 0; b < 3; ++b)
+        if (a != b) EXPECT_LT(std::abs(sums.stress(a, b)), 1e-9 * pressure);
+    }
+    double worst = 0.0;
+    for (std::size_t i = 0; i < p.owned; ++i)
+      worst = std::max({worst, std::abs(p.force[i][0]), std::abs(p.force[i][1]), std::abs(p.force[i][2])});
+    EXPECT_LT(worst, 1e-9 * f);  // every grain balanced by symmetry
+  }
+}
