@@ -9,7 +9,8 @@ add_library(phistar_engine
   ls/diagnostics.cpp
   dem/dem_particles.cpp
   dem/neighbour_list.cpp
-  dem/contact_forces.cpp)
+  dem/contact_forces.cpp
+  dem/dem_system.cpp)
 target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)
 target_compile_options(phistar_engine PRIVATE -Wall -Wextra -Wpedantic)

@@ -11,6 +11,7 @@ phistar_serial_test(test_event_driven SOURCES unit/test_event_driven.cpp LIBS ${
 phistar_serial_test(test_seeding SOURCES unit/test_seeding.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_dem_contact SOURCES unit/test_dem_contact.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_dem_forces SOURCES unit/test_dem_forces.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_dem_system SOURCES unit/test_dem_system.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_job SOURCES unit/test_job.cpp LIBS phistar_io)
 phistar_serial_test(test_h5md SOURCES unit/test_h5md.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
 

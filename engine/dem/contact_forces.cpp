@@ -13,6 +13,7 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
   for (std::size_t i = 0; i < p.owned; ++i) {
     Vec3 f_i{0.0, 0.0, 0.0};
     Eigen::Matrix3d sigma_i = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d stiff_i = Eigen::Vector3d::Zero();
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.partner(k);
       const Vec3 l = cell.separation(p.s[i], p.s[j]);
@@ -27,15 +28,18 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
       const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       const double r_eff = p.radius[i] * p.radius[j] / contact;
       const double f = law.force(h, closing, m_eff, r_eff);
+      const double kc = law.tangent_stiffness(h, r_eff);
       for (int a = 0; a < 3; ++a) {
         f_i[a] -= f * n[a];
         for (int b = 0; b < 3; ++b) sigma_i(a, b) += f * n[a] * l[b];
+        stiff_i[a] += kc * n[a] * n[a] * l[a] * l[a];
       }
       ++sums.contacts;
       sums.max_overlap = std::max(sums.max_overlap, h / (2.0 * std::min(p.radius[i], p.radius[j])));
     }
     p.force[i] = f_i;
     sums.stress += 0.5 * inv_volume * sigma_i;
+    sums.stiffness += 0.5 * inv_volume * stiff_i;
   }
   return sums;
 }

@@ -39,6 +39,11 @@ struct ContactLaw {
     return tensile_viscous || f > 0.0 ? f : 0.0;
   }
 
+  /// Tangent stiffness df/dh of the elastic part at overlap h.
+  double tangent_stiffness(double h, double r_eff) const {
+    return model == ContactModel::linear ? stiffness : stiffness * std::sqrt(r_eff * h);
+  }
+
   /// Duration of an undamped binary collision: π √(m_eff / k_n) for the linear law; for Hertz, at impact speed v,
   /// 3.218 (m_eff² / (K² v))^{1/5} with K = (2/3) Ẽ √R_eff (Hertz's result for f = K h^{3/2}). The DEM time step
   /// is a fraction of the shortest of these (small–small pair).

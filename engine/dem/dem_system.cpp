@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+#include "dem/dem_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace phistar::engine::dem {
+
+DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
+    : options_(options), list_(options.skin) {
+  p_ = particles_from(seed, cell_);
+  for (auto& u : p_.u)
+    for (double& c : u) c *= options_.initial_velocity_scale;
+  double r_min = p_.radius[0], m_min = p_.mass[0];
+  for (std::size_t i = 0; i < p_.owned; ++i) {
+    r_min = std::min(r_min, p_.radius[i]), m_min = std::min(m_min, p_.mass[i]);
+    solid_volume_ += 4.0 / 3.0 * std::numbers::pi * std::pow(p_.radius[i], 3);
+    mean_diameter_ += 2.0 * p_.radius[i];
+  }
+  mean_diameter_ /= static_cast<double>(p_.owned);
+  // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
+  const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
+  double k = options_.law.stiffness;
+  if (options_.law.model == ContactModel::hertz)
+    k = options_.law.tangent_stiffness(2.0 * r_min / std::pow(options_.law.stiffness, 2.0 / 3.0), r_eff);
+  dt_ = options_.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
+  list_.build(p_, cell_);
+  compute_forces();
+}
+
+double DemSystem::packing_fraction() const { return solid_volume_ / cell_.volume(); }
+
+void DemSystem::compute_forces() {
+  sums_ = compute_contact_forces(p_, cell_, list_, options_.law);
+  stress_ = sums_.stress + kinetic_stress(p_, cell_);
+}
+
+void DemSystem::update_strain_rates() {
+  for (int a = 0; a < 3; ++a) {
+    const double error = stress_(a, a) - options_.target_stress[a];
+    const double c = sums_.stiffness[a];
+    double rate = c > 0.0 ? error / (c * options_.relaxation_time) : (error > 0.0 ? 1.0 : -1.0);
+    rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
+    cell_.strain_rate[a] = rate;
+  }
+}
+
+void DemSystem::step() {
+  const double half = 0.5 * dt_;
+  auto kick = [&] {
+    for (std::size_t i = 0; i < p_.owned; ++i)
+      for (int a = 0; a < 3; ++a)
+        p_.u[i][a] += half * (p_.force[i][a] / p_.mass[i] - (cell_.strain_rate[a] + options_.background_damping) * p_.u[i][a]);
+  };
+  kick();
+  for (std::size_t i = 0; i < p_.owned; ++i)
+    for (int a = 0; a < 3; ++a) p_.s[i][a] = PeriodicCell::wrap(p_.s[i][a] + dt_ * p_.u[i][a] / cell_.length[a]);
+  for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
+  if (list_.stale(p_, cell_)) list_.build(p_, cell_);
+  compute_forces();
+  update_strain_rates();
+  kick();
+  time_ += dt_;
+  ++steps_;
+}
+
+EquilibriumCheck DemSystem::check() {
+  EquilibriumCheck c;
+  // Force-carrying contact network among owned grains, then iterative removal of grains with < 4 contacts.
+  const std::size_t n = p_.owned;
+  std::vector<std::vector<std::uint32_t>> touching(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::uint32_t j = list_.partner(k);
+      const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
+      const double contact = p_.radius[i] + p_.radius[j];
+      if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] < contact * contact) touching[i].push_back(j);
+    }
+  std::vector<int> degree(n);
+  std::vector<bool> rattler(n, false);
+  std::vector<std::uint32_t> queue;
+  for (std::size_t i = 0; i < n; ++i) {
+    degree[i] = static_cast<int>(touching[i].size());
+    if (degree[i] < 4) rattler[i] = true, queue.push_back(static_cast<std::uint32_t>(i));
+  }
+  while (!queue.empty()) {
+    const std::uint32_t i = queue.back();
+    queue.pop_back();
+    for (std::uint32_t j : touching[i])
+      if (!rattler[j] && --degree[j] < 4) rattler[j] = true, queue.push_back(j);
+  }
+  double kinetic = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    kinetic += 0.5 * p_.mass[i] * (p_.u[i][0] * p_.u[i][0] + p_.u[i][1] * p_.u[i][1] + p_.u[i][2] * p_.u[i][2]);
+    if (rattler[i]) {
+      ++c.rattlers;
+      continue;
+    }
+    const double f = std::sqrt(p_.force[i][0] * p_.force[i][0] + p_.force[i][1] * p_.force[i][1] +
+                               p_.force[i][2] * p_.force[i][2]);
+    c.max_force = std::max(c.max_force, f / (mean_diameter_ * mean_diameter_));
+    for (std::uint32_t j : touching[i]) c.contacts += !rattler[j];
+  }
+  c.contacts /= 2;
+  c.kinetic_per_grain = kinetic / static_cast<double>(n);
+  for (int a = 0; a < 3; ++a)
+    c.stress_error = std::max(c.stress_error, std::abs(stress_(a, a) / options_.target_stress[a] - 1.0));
+  phi_history_.emplace_back(time_, packing_fraction());
+  while (phi_history_.size() > 2 && phi_history_[1].first <= time_ - options_.phi_drift_window) phi_history_.pop_front();
+  c.phi_drift = phi_history_.front().first <= time_ - options_.phi_drift_window
+                    ? std::abs(packing_fraction() - phi_history_.front().second)
+                    : INFINITY;
+  c.equilibrated = c.max_force < options_.force_tolerance && c.stress_error < options_.stress_tolerance &&
+                   c.kinetic_per_grain < options_.kinetic_tolerance && c.phi_drift < options_.phi_drift_tolerance;
+  return c;
+}
+
+EquilibriumCheck DemSystem::run_to_equilibrium(std::uint64_t max_steps) {
+  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.5 / dt_)));
+  EquilibriumCheck c = check();
+  while (!c.equilibrated && steps_ < max_steps) {
+    for (std::uint64_t k = 0; k < every && steps_ < max_steps; ++k) step();
+    c = check();
+  }
+  return c;
+}
+
+}  // namespace phistar::engine::dem

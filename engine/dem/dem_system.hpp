@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+/// Serial DEM compaction (PROTOCOL.md §3): frictionless soft spheres in a periodic orthorhombic cell whose
+/// lengths are driven by the difference between the global stress (contacts + kinetic) and the prescribed
+/// stresses, run until the equilibrium criteria hold. Units: d_min = 1, P = 1, m_min = 1, τ = sqrt(m/(dP)).
+///
+/// Integration: velocity Verlet on peculiar velocities u (r = L∘s, ṙ = u + ε̇∘r, m u̇ = F − m ε̇∘u), cell
+/// L̇ = ε̇∘L. Time step: a fraction of the small–small contact duration.
+/// Pressure controller: ε̇_a = (σ_aa − P_a) / (C_a τ_c), capped at ±max_strain_rate, where C_a is the network's
+/// affine stiffness along a (ContactSums::stiffness). Dividing by C makes the stress error relax in about τ_c
+/// whatever the contact stiffness κ — no per-run tuning; the cap sets the compression speed while the grains
+/// are not yet jammed (C ≈ 0).
+/// This is the engine's serial core; the MPI decomposition (issue #3) distributes the same steps.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <cstdint>
+#include <deque>
+#include <utility>
+#include <vector>
+
+#include "dem/contact_forces.hpp"
+#include "dem/contact_law.hpp"
+#include "dem/dem_particles.hpp"
+#include "dem/neighbour_list.hpp"
+#include "hard_sphere_state.hpp"
+
+namespace phistar::engine::dem {
+
+struct DemOptions {
+  ContactLaw law;                      ///< stiffness is κ (linear, k_n = κ P d) or Ẽ/P (Hertz)
+  Vec3 target_stress{1.0, 1.0, 1.0};   ///< prescribed σ_aa in units of P
+  double time_step_fraction = 0.02;    ///< dt / (small–small contact duration)
+  double skin = 0.3;                   ///< neighbour-list skin, in d
+  double relaxation_time = 1.0;        ///< τ_c of the pressure controller, in τ
+  double max_strain_rate = 0.005;      ///< |ε̇| cap, in 1/τ
+  /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
+  /// multiplied by this factor (0: start from rest, the quasi-static compression of the paper).
+  double initial_velocity_scale = 0.0;
+  /// Background damping rate of the fluctuating velocities, in 1/τ (0: contact damping only). It changes the path,
+  /// not what an equilibrium is.
+  double background_damping = 0.0;
+  // Equilibrium criteria (PROTOCOL.md §3)
+  double force_tolerance = 1e-4;       ///< max |net force| on a non-rattler / (P ⟨d⟩²)
+  double stress_tolerance = 1e-4;      ///< max |σ_aa / P_a − 1|
+  double kinetic_tolerance = 1e-8;     ///< kinetic energy per grain / (P d³)
+  double phi_drift_tolerance = 1e-5;   ///< |ΔΦ| over the last phi_drift_window
+  double phi_drift_window = 10.0;      ///< in τ
+};
+
+struct EquilibriumCheck {
+  double max_force = 0.0;         ///< over non-rattlers, in P⟨d⟩²
+  double stress_error = 0.0;      ///< max_a |σ_aa / P_a − 1|
+  double kinetic_per_grain = 0.0;
+  double phi_drift = 0.0;         ///< over the window (infinite until a full window has run)
+  std::size_t rattlers = 0;
+  std::size_t contacts = 0;       ///< force-carrying contacts between non-rattlers
+  bool equilibrated = false;
+};
+
+class DemSystem {
+ public:
+  DemSystem(const HardSphereState& seed, DemOptions options);
+
+  /// One velocity-Verlet step of grains and cell.
+  void step();
+  /// Evaluates the equilibrium criteria on the current state (finds rattlers: grains with < 4 force-carrying
+  /// contacts, removed iteratively).
+  EquilibriumCheck check();
+  /// Steps until check() passes (tested every 0.5 τ) or max_steps; returns the last check.
+  EquilibriumCheck run_to_equilibrium(std::uint64_t max_steps);
+
+  double packing_fraction() const;
+  Eigen::Matrix3d stress() const { return stress_; }
+  double time() const { return time_; }
+  double time_step() const { return dt_; }
+  std::uint64_t steps() const { return steps_; }
+  const PeriodicCell& cell() const { return cell_; }
+  const DemParticles& particles() const { return p_; }
+  const NeighbourList& neighbours() const { return list_; }
+
+ private:
+  void compute_forces();
+  void update_strain_rates();
+
+  DemOptions options_;
+  PeriodicCell cell_;
+  DemParticles p_;
+  NeighbourList list_;
+  ContactSums sums_;
+  Eigen::Matrix3d stress_ = Eigen::Matrix3d::Zero();
+  double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0;
+  std::uint64_t steps_ = 0;
+  std::deque<std::pair<double, double>> phi_history_;  ///< (time, Φ) at each check
+};
+
+}  // namespace phistar::engine::dem

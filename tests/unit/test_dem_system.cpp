@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// Serial DEM compaction: an FCC crystal compressed by the pressure controller must land on the analytic
+// equilibrium — every contact carrying f = P (d − h)² / (2√2) and Φ = π/(3√2) · (d / (d − h))³ with h the
+// overlap of that force (linear: h = f/k_n; Hertz: f = (Ẽ/3) √d h^{3/2}).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "dem/dem_system.hpp"
+#include "ls/placement.hpp"
+
+using namespace phistar::engine;
+using namespace phistar::engine::dem;
+
+namespace {
+/// Overlap h solving f(h) = (1 − h)² / (2√2) at P = 1, d = 1, by fixed-point iteration.
+double fcc_overlap(const ContactLaw& law) {
+  double h = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const double f = (1.0 - h) * (1.0 - h) / (2.0 * std::numbers::sqrt2);
+    h = law.model == ContactModel::linear ? f / law.stiffness : std::pow(3.0 * f / law.stiffness, 2.0 / 3.0);
+  }
+  return h;
+}
+}  // namespace
+
+TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
+  for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
+    HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+    DemOptions options;
+    options.law = law;
+    DemSystem dem(fcc, options);
+    const EquilibriumCheck c = dem.run_to_equilibrium(200000);
+    ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force " << c.max_force;
+    EXPECT_EQ(c.rattlers, 0u);
+    EXPECT_EQ(c.contacts, 6u * 108u);  // z = 12
+    const double h = fcc_overlap(law);
+    const double phi = std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
+    EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
+  }
+}
