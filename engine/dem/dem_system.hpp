@@ -32,7 +32,10 @@ struct DemOptions {
   Vec3 target_stress{1.0, 1.0, 1.0};   ///< prescribed σ_aa in units of P
   double time_step_fraction = 0.02;    ///< dt / (small–small contact duration)
   double skin = 0.3;                   ///< neighbour-list skin, in d
-  double relaxation_time = 1.0;        ///< τ_c of the pressure controller, in τ
+  /// τ_c of the pressure controller, in τ. The affine stiffness overestimates a jammed disordered network's, so
+  /// the real relaxation is slower than τ_c: with 1 τ a C01-like packing (N = 1372, κ = 1e4) still had a 1e−2
+  /// stress error after 180 τ; with 0.05 τ it met every criterion at 180 τ (FCC converges with either).
+  double relaxation_time = 0.05;
   double max_strain_rate = 0.005;      ///< |ε̇| cap, in 1/τ
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
   /// multiplied by this factor (0: start from rest, the quasi-static compression of the paper).
