@@ -6,12 +6,11 @@
 /// rank or image computes it.
 #pragma once
 
-#include <array>
 #include <cmath>
 
-namespace phistar::engine::dem {
+#include "hard_sphere_state.hpp"  // Vec3
 
-using Vec3 = std::array<double, 3>;
+namespace phistar::engine::dem {
 
 struct PeriodicCell {
   Vec3 length{1.0, 1.0, 1.0};       ///< L1, L2, L3

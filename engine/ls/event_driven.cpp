@@ -46,6 +46,7 @@ EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
     p_[i].half_base = 0.5 * base_[i];
   }
   base_min_ = *std::min_element(base_.begin(), base_.end());
+  base_max_ = *std::max_element(base_.begin(), base_.end());
   double vol = 0.0;
   for (double b : base_) vol += b * b * b;
   phi_unit_ = vol * std::numbers::pi / 6.0 / (box_ * box_ * box_);
@@ -76,8 +77,7 @@ void EventDrivenMd::set_growth_rate(double gamma) {
 
 void EventDrivenMd::check_box(double scale) const {
   // Shell overlap must be decided by a unique minimum image: two largest shells must fit in half the box.
-  const double base_max = *std::max_element(base_.begin(), base_.end());
-  const double reach = 2.0 * (0.5 * base_max + options_.skin * base_min_) * scale;
+  const double reach = 2.0 * (0.5 * base_max_ + options_.skin * base_min_) * scale;
   if (2.0 * reach >= box_)
     throw std::invalid_argument("periodic box too small: L = " + std::to_string(box_ / (base_min_ * scale)) +
                                 " smallest diameters cannot hold two shells of the largest grains; use more grains");
@@ -182,7 +182,12 @@ void EventDrivenMd::collide(std::size_t i, std::size_t j) {
 // ---------------------------------------------------------------- neighbour shells and grids
 
 double EventDrivenMd::skin_now() const {
-  return std::max(options_.skin, options_.dilute_skin / packing_fraction()) * base_min_ * scale_at(now_);
+  const double s = scale_at(now_);
+  const double skin = std::max(options_.skin, options_.dilute_skin / packing_fraction()) * base_min_ * s;
+  // Two of the largest shells must fit in half the box (unique minimum image); check_box() guarantees that the
+  // plain skin does, so only the dilute enlargement can need this cap.
+  const double cap = 0.25 * box_ - 0.5 * base_max_ * s;
+  return std::max(options_.skin * base_min_ * s, std::min(skin, cap));
 }
 
 void EventDrivenMd::refresh_shells_if_skin_shrank() {
