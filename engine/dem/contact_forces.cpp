@@ -10,37 +10,47 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
                                    const ContactLaw& law) {
   ContactSums sums;
   const double inv_volume = 1.0 / cell.volume();
+  const Vec3 L = cell.length, rate = cell.strain_rate;
+  // σ contributions f n ⊗ l = f |l| n ⊗ n are symmetric: accumulate the six independent components.
+  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, cx = 0, cy = 0, cz = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
-    Vec3 f_i{0.0, 0.0, 0.0};
-    Eigen::Matrix3d sigma_i = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d stiff_i = Eigen::Vector3d::Zero();
+    double fx = 0.0, fy = 0.0, fz = 0.0;
+    const Vec3 si = p.s[i], ui = p.u[i];
+    const double ri = p.radius[i], mi = p.mass[i];
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.partner(k);
-      const Vec3 l = cell.separation(p.s[i], p.s[j]);
-      const double dist2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-      const double contact = p.radius[i] + p.radius[j];
+      const double lx = PeriodicCell::image(p.s[j][0] - si[0]) * L[0];
+      const double ly = PeriodicCell::image(p.s[j][1] - si[1]) * L[1];
+      const double lz = PeriodicCell::image(p.s[j][2] - si[2]) * L[2];
+      const double dist2 = lx * lx + ly * ly + lz * lz;
+      const double contact = ri + p.radius[j];
       if (dist2 >= contact * contact) continue;
       const double dist = std::sqrt(dist2);
       const double h = contact - dist;
-      const Vec3 n{l[0] / dist, l[1] / dist, l[2] / dist};
-      double closing = 0.0;  // −(v_j − v_i)·n with v = u + ε̇ ∘ r
-      for (int a = 0; a < 3; ++a) closing -= (p.u[j][a] - p.u[i][a] + cell.strain_rate[a] * l[a]) * n[a];
-      const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      const double r_eff = p.radius[i] * p.radius[j] / contact;
+      const double inv = 1.0 / dist;
+      const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
+      // −(v_j − v_i)·n with v = u + ε̇ ∘ r
+      const double closing = -((p.u[j][0] - ui[0] + rate[0] * lx) * nx + (p.u[j][1] - ui[1] + rate[1] * ly) * ny +
+                               (p.u[j][2] - ui[2] + rate[2] * lz) * nz);
+      const double m_eff = mi * p.mass[j] / (mi + p.mass[j]);
+      const double r_eff = ri * p.radius[j] / contact;
       const double f = law.force(h, closing, m_eff, r_eff);
+      fx -= f * nx, fy -= f * ny, fz -= f * nz;
+      const double fl = f * dist;
+      sxx += fl * nx * nx, syy += fl * ny * ny, szz += fl * nz * nz;
+      sxy += fl * nx * ny, sxz += fl * nx * nz, syz += fl * ny * nz;
       const double kc = law.tangent_stiffness(h, r_eff);
-      for (int a = 0; a < 3; ++a) {
-        f_i[a] -= f * n[a];
-        for (int b = 0; b < 3; ++b) sigma_i(a, b) += f * n[a] * l[b];
-        stiff_i[a] += kc * n[a] * n[a] * l[a] * l[a];
-      }
+      cx += kc * lx * lx * nx * nx, cy += kc * ly * ly * ny * ny, cz += kc * lz * lz * nz * nz;
       ++sums.contacts;
-      sums.max_overlap = std::max(sums.max_overlap, h / (2.0 * std::min(p.radius[i], p.radius[j])));
+      sums.max_overlap = std::max(sums.max_overlap, h / (2.0 * std::min(ri, p.radius[j])));
     }
-    p.force[i] = f_i;
-    sums.stress += 0.5 * inv_volume * sigma_i;
-    sums.stiffness += 0.5 * inv_volume * stiff_i;
+    p.force[i] = {fx, fy, fz};
   }
+  const double half = 0.5 * inv_volume;  // each pair is seen from both sides
+  sums.stress << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  sums.stress *= half;
+  sums.stiffness << cx, cy, cz;
+  sums.stiffness *= half;
   return sums;
 }
 

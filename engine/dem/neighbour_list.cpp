@@ -78,8 +78,7 @@ bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const
     // Displacement relative to the affine motion of the cell: the reduced displacement scaled by the current cell.
     double d2 = 0.0;
     for (int k = 0; k < 3; ++k) {
-      double ds = p.s[i][k] - s_at_build_[i][k];
-      ds -= std::nearbyint(ds);
+      const double ds = PeriodicCell::image(p.s[i][k] - s_at_build_[i][k]);
       d2 += ds * ds * cell.length[k] * cell.length[k];
     }
     max_disp2 = std::max(max_disp2, d2);

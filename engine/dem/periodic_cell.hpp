@@ -22,11 +22,16 @@ struct PeriodicCell {
   Vec3 separation(const Vec3& a, const Vec3& b) const {
     Vec3 r;
     for (int k = 0; k < 3; ++k) {
-      double ds = b[k] - a[k];
-      ds -= std::nearbyint(ds);
-      r[k] = ds * length[k];
+      r[k] = image(b[k] - a[k]) * length[k];
     }
     return r;
+  }
+
+  /// Minimum image of a reduced difference of two coordinates in [0, 1): two compares, no rounding call.
+  static double image(double ds) {
+    if (ds > 0.5) return ds - 1.0;
+    if (ds < -0.5) return ds + 1.0;
+    return ds;
   }
 
   /// Wraps a reduced coordinate into [0, 1).
