@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "run_command.hpp"
 #include "seed_command.hpp"
 #include "version.hpp"
 
@@ -21,6 +22,12 @@ int main(int argc, char** argv) {
   seed->add_option("-o,--output", output, "output HDF5 file (H5MD 1.1 layout)")->required();
   seed->add_option("--sample", sample, "sample index k: the random stream of the job seed")->default_val(0);
 
+  std::string outdir;
+  auto* run = cli.add_subcommand("run", "seed, then DEM compaction to equilibrium; write OUTDIR/sample-KKKK/{final.h5,result.json}");
+  run->add_option("job", job, "job file (TOML) with a [dem] table")->required();
+  run->add_option("-o,--output", outdir, "output directory")->required();
+  run->add_option("--sample", sample, "sample index k: the random stream of the job seed")->default_val(0);
+
   auto* check = cli.add_subcommand("check", "validate a job file and print the resolved job (all defaults filled)");
   check->add_option("job", job, "job file (TOML)")->required();
 
@@ -31,5 +38,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*seed) return phistar::app::seed_command(job, output, sample);
+  if (*run) return phistar::app::run_command(job, outdir, sample);
   return phistar::app::check_command(job);
 }

@@ -16,6 +16,42 @@ namespace {
 constexpr int kBadInput = 2;
 }
 
+int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& r) {
+  // Failures of the stage that trace back to one job key are reported against that key's line.
+  auto blame = [&](const std::string& key, const std::string& value, const char* what) {
+    std::fprintf(stderr, "error: %s\n", io::JobError(job.file, job.line_of(key), key, value, what).what());
+    return kBadInput;
+  };
+  try {
+    r = engine::run_seeding(job.seed_spec(sample));
+  } catch (const engine::PlacementError& e) {
+    return blame("placement.phi", io::format_number(job.placement.phi), e.what());
+  } catch (const engine::JammedError& e) {
+    return blame("agitation.phi", io::format_number(job.agitation.phi), e.what());
+  } catch (const std::invalid_argument& e) {
+    return blame("system.n", std::to_string(job.system.n), e.what());
+  }
+  return 0;
+}
+
+void print_seed_summary(const io::Job& job, const engine::SeedReport& r) {
+  const auto& c = job.system.composition;
+  const std::int64_t n2 = c.species.size() > 1 ? c.species.back().count : 0;
+  std::printf("  grains      N = %lld (N2 = %lld large, D/d = %g, p = %.4f)\n", static_cast<long long>(c.total()),
+              static_cast<long long>(n2), c.max_diameter(), job.system.large_fraction);
+  std::printf("  placement   %s at phi0 = %g\n", job.placement.kind == engine::PlacementKind::fcc ? "FCC" : "random",
+              job.placement.phi);
+  if (job.agitation.mode == engine::AgitationMode::mix)
+    std::printf("  agitation   elastic mixing at phi = %.12f\n", r.packing_fraction);
+  else
+    std::printf("  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d run%s)\n", r.packing_fraction, r.growth_rate,
+                r.iterations, r.iterations > 1 ? "s to hit the collision target" : "");
+  std::printf("  collisions  %.1f per grain (%llu in all) in %.2f s (%.2f M/s)\n", r.collisions_per_particle,
+              static_cast<unsigned long long>(r.counters.collisions), r.agitation_seconds,
+              r.counters.collisions / r.agitation_seconds / 1e6);
+  std::printf("  pressure    Z = PV/NkT = %.4f\n", r.reduced_pressure);
+}
+
 int check_command(const std::string& job_path) {
   try {
     const io::Job job = io::load_job(job_path);
@@ -36,22 +72,9 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;
   }
-  // Failures of the stage that trace back to one job key are reported against that key's line.
-  auto blame = [&](const std::string& key, const std::string& value, const char* what) {
-    std::fprintf(stderr, "error: %s\n", io::JobError(job.file, job.line_of(key), key, value, what).what());
-    return kBadInput;
-  };
   engine::SeedReport r;
-  try {
-    r = engine::run_seeding(job.seed_spec(sample));
-  } catch (const engine::PlacementError& e) {
-    return blame("placement.phi", io::format_number(job.placement.phi), e.what());
-  } catch (const engine::JammedError& e) {
-    return blame("agitation.phi", io::format_number(job.agitation.phi), e.what());
-  } catch (const std::invalid_argument& e) {
-    return blame("system.n", std::to_string(job.system.n), e.what());
-  }
-  io::SeedFile f;
+  if (const int status = seed_stage(job, sample, r); status != 0) return status;
+  io::StateFile f;
   f.state = std::move(r.state);
   f.job_text = job.to_toml();
   f.observables = {{"packing_fraction", r.packing_fraction},
@@ -61,27 +84,13 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
                    {"collisions", static_cast<double>(r.counters.collisions)},
                    {"agitation_runs", static_cast<double>(r.iterations)}};
   try {
-    io::write_seed_file(output, f);
+    io::write_state_file(output, f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  const auto& c = job.system.composition;
-  const std::int64_t n2 = c.species.size() > 1 ? c.species.back().count : 0;
   std::printf("phistar seed: %s (sample %llu)\n", job.name.c_str(), static_cast<unsigned long long>(sample));
-  std::printf("  grains      N = %lld (N2 = %lld large, D/d = %g, p = %.4f)\n", static_cast<long long>(c.total()),
-              static_cast<long long>(n2), c.max_diameter(), job.system.large_fraction);
-  std::printf("  placement   %s at phi0 = %g\n", job.placement.kind == engine::PlacementKind::fcc ? "FCC" : "random",
-              job.placement.phi);
-  if (job.agitation.mode == engine::AgitationMode::mix)
-    std::printf("  agitation   elastic mixing at phi = %.12f\n", r.packing_fraction);
-  else
-    std::printf("  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d run%s)\n", r.packing_fraction, r.growth_rate,
-                r.iterations, r.iterations > 1 ? "s to hit the collision target" : "");
-  std::printf("  collisions  %.1f per grain (%llu in all) in %.2f s (%.2f M/s)\n", r.collisions_per_particle,
-              static_cast<unsigned long long>(r.counters.collisions), r.agitation_seconds,
-              r.counters.collisions / r.agitation_seconds / 1e6);
-  std::printf("  pressure    Z = PV/NkT = %.4f\n", r.reduced_pressure);
+  print_seed_summary(job, r);
   std::printf("  wrote       %s\n", output.c_str());
   return 0;
 }

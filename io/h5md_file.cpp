@@ -149,7 +149,7 @@ void check_writable(const std::string& path) {
   if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error(path + ": output directory " + dir.string() + " is not writable");
 }
 
-void write_seed_file(const std::string& path, const SeedFile& f) {
+void write_state_file(const std::string& path, const StateFile& f) {
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   const auto& s = f.state;
   const hsize_t n = s.size();
@@ -178,7 +178,8 @@ void write_seed_file(const std::string& path, const SeedFile& f) {
         const char periodic[3][9] = {"periodic", "periodic", "periodic"};
         check(H5Awrite(attr, type, periodic), "write boundary");
       }
-      const double edges[3] = {s.box, s.box, s.box};
+      const double edges[3] = {f.edges[0] > 0.0 ? f.edges[0] : s.box, f.edges[1] > 0.0 ? f.edges[1] : s.box,
+                               f.edges[2] > 0.0 ? f.edges[2] : s.box};
       write_dataset(box, "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {3}, edges);
       const auto pos = flatten(s.position), vel = flatten(s.velocity);
       write_dataset(all, "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n, 3}, pos.data());
@@ -186,6 +187,12 @@ void write_seed_file(const std::string& path, const SeedFile& f) {
       write_dataset(all, "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n}, s.diameter.data());
       write_dataset(all, "species", H5T_NATIVE_INT32, H5T_STD_I32LE, {n}, s.species.data());
       write_dataset(all, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, {n}, s.id.data());
+    }
+    if (!f.contact_pairs.empty()) {
+      Handle contacts = group(file, "contacts");
+      const hsize_t nc = f.contact_pairs.size();
+      write_dataset(contacts, "pairs", H5T_NATIVE_INT64, H5T_STD_I64LE, {nc, 2}, f.contact_pairs.data());
+      write_dataset(contacts, "normal_force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {nc}, f.contact_force.data());
     }
     {
       Handle obs = group(file, "observables");
@@ -210,7 +217,7 @@ void write_seed_file(const std::string& path, const SeedFile& f) {
   }
 }
 
-SeedFile read_seed_file(const std::string& path) {
+StateFile read_state_file(const std::string& path) {
   H5E_auto2_t old_func;
   void* old_data;
   H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
@@ -223,7 +230,7 @@ SeedFile read_seed_file(const std::string& path) {
   const hid_t raw = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (raw < 0) throw std::runtime_error(path + ": cannot open as an HDF5 file");
   Handle file(raw, H5Fclose, "open " + path);
-  SeedFile f;
+  StateFile f;
   auto& s = f.state;
   const auto edges = read_vector<double>(file, "/particles/all/box/edges", H5T_NATIVE_DOUBLE, 3, 1, path);
   if (edges[0] != edges[1] || edges[0] != edges[2]) throw std::runtime_error(path + ": only cubic boxes are supported");

@@ -263,7 +263,69 @@ void read_agitation(const toml::table& root, Job& job) {
   if (ncoll) ag.collisions_per_grain = *ncoll;
 }
 
+void read_dem(const toml::table& root, Job& job) {
+  Section s = section(root, "dem", job);
+  if (!s.present()) return;
+  job.has_dem = true;
+  auto& d = job.dem;
+  auto& o = d.options;
+  const auto contact = s.choice("contact", {"linear", "hertz"});
+  const auto kappa = s.number("stiffness", 10.0, 1e9, false, false, "stiffness level κ = k_n/(P d), or (Ẽ/P)^(2/3) for Hertz");
+  const auto zeta = s.number("damping_ratio", 0.0, 10.0, false, false, "fraction of the critical damping of each pair");
+  const toml::node* tensile = s.take("tensile_viscous");
+  const toml::node* stress = s.take("stress");
+  const auto dt = s.number("time_step_fraction", 0.0, 0.2, true, false, "time step / small–small contact duration");
+  const auto skin = s.number("skin", 0.0, 5.0, true, false, "neighbour-list skin in d");
+  const auto tau_c = s.number("relaxation_time", 0.0, 1e3, true, false, "pressure-controller time τ_c, in τ");
+  const auto rate = s.number("max_strain_rate", 0.0, 1.0, true, false, "cap of |ε̇|, in 1/τ");
+  const auto ftol = s.number("force_tolerance", 0.0, 1.0, true, false, "max net force on a non-rattler / (P⟨d⟩²)");
+  const auto stol = s.number("stress_tolerance", 0.0, 1.0, true, false, "max |σ_aa/P_a − 1|");
+  const auto ktol = s.number("kinetic_tolerance", 0.0, 1.0, true, false, "kinetic energy per grain / (P d³)");
+  const auto ptol = s.number("phi_drift_tolerance", 0.0, 1.0, true, false, "max |ΔΦ| over phi_drift_window");
+  const auto pwin = s.number("phi_drift_window", 0.0, 1e6, true, false, "in τ");
+  const auto tmax = s.number("max_time", 0.0, 1e9, true, false, "cap of the compaction time, in τ");
+  const auto every = s.number("progress_interval", 0.0, 1e9, true, false, "τ between progress lines");
+  s.reject_unknown();
+  if (contact) o.law.model = *contact == "hertz" ? engine::dem::ContactModel::hertz : engine::dem::ContactModel::linear;
+  if (kappa) d.stiffness_level = *kappa;
+  o.law.stiffness = o.law.model == engine::dem::ContactModel::hertz ? std::pow(d.stiffness_level, 1.5) : d.stiffness_level;
+  if (zeta) o.law.damping_ratio = *zeta;
+  if (tensile) {
+    auto b = tensile->value_exact<bool>();
+    if (!b) s.fail("tensile_viscous", tensile, "must be true or false");
+    o.law.tensile_viscous = *b;
+  }
+  if (stress) {
+    const toml::array* a = stress->as_array();
+    bool ok = a && a->size() == 3;
+    for (std::size_t k = 0; ok && k < 3; ++k) {
+      auto v = a->get(k)->value<double>();
+      ok = v && *v > 0.0 && std::isfinite(*v);
+      if (ok) o.target_stress[k] = *v;
+    }
+    if (!ok) s.fail("stress", stress, "must be three positive numbers: σ11, σ22, σ33 in units of P");
+  }
+  if (dt) o.time_step_fraction = *dt;
+  if (skin) o.skin = *skin;
+  if (tau_c) o.relaxation_time = *tau_c;
+  if (rate) o.max_strain_rate = *rate;
+  if (ftol) o.force_tolerance = *ftol;
+  if (stol) o.stress_tolerance = *stol;
+  if (ktol) o.kinetic_tolerance = *ktol;
+  if (ptol) o.phi_drift_tolerance = *ptol;
+  if (pwin) o.phi_drift_window = *pwin;
+  if (tmax) d.max_time = *tmax;
+  if (every) d.progress_interval = *every;
+  if (d.max_time <= o.phi_drift_window)
+    s.fail("max_time", s.take("max_time"), "must exceed phi_drift_window = " + fmt(o.phi_drift_window) + " τ");
+}
+
 }  // namespace
+
+engine::dem::DemOptions Job::dem_options() const {
+  if (!has_dem) throw JobError(file, 1, "dem", "", "missing table [dem] (contact, stiffness, …): `phistar run` needs it");
+  return dem.options;
+}
 
 long Job::line_of(const std::string& key) const {
   if (auto it = lines.find(key); it != lines.end()) return it->second;
@@ -292,11 +354,12 @@ Job parse_job(const std::string& text, const std::string& name) {
   read_system(root, job);
   read_placement(root, job);
   read_agitation(root, job);
+  read_dem(root, job);
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
-    if (key == "job" || key == "system" || key == "placement" || key == "agitation") continue;
+    if (key == "job" || key == "system" || key == "placement" || key == "agitation" || key == "dem") continue;
     throw JobError(name, static_cast<long>(k.source().begin.line), key, render(v),
-                   "unknown table (allowed: [job], [system], [placement], [agitation])");
+                   "unknown table (allowed: [job], [system], [placement], [agitation], [dem])");
   }
   return job;
 }
@@ -370,6 +433,27 @@ std::string Job::to_toml() const {
   ag.insert("temperature_tolerance", agitation.temperature_tolerance);
   ag.insert("max_reduced_pressure", agitation.max_reduced_pressure);
   root.insert("agitation", ag);
+  if (has_dem) {
+    const auto& o = dem.options;
+    toml::array stress;
+    for (double v : o.target_stress) stress.push_back(v);
+    root.insert("dem", toml::table{{"contact", o.law.model == engine::dem::ContactModel::hertz ? "hertz" : "linear"},
+                                   {"stiffness", dem.stiffness_level},
+                                   {"damping_ratio", o.law.damping_ratio},
+                                   {"tensile_viscous", o.law.tensile_viscous},
+                                   {"stress", stress},
+                                   {"time_step_fraction", o.time_step_fraction},
+                                   {"skin", o.skin},
+                                   {"relaxation_time", o.relaxation_time},
+                                   {"max_strain_rate", o.max_strain_rate},
+                                   {"force_tolerance", o.force_tolerance},
+                                   {"stress_tolerance", o.stress_tolerance},
+                                   {"kinetic_tolerance", o.kinetic_tolerance},
+                                   {"phi_drift_tolerance", o.phi_drift_tolerance},
+                                   {"phi_drift_window", o.phi_drift_window},
+                                   {"max_time", dem.max_time},
+                                   {"progress_interval", dem.progress_interval}});
+  }
   std::ostringstream out;
   out << toml::toml_formatter(root);
   return out.str() + "\n";

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "composition.hpp"
+#include "dem/dem_system.hpp"
 #include "ls/seeding.hpp"
 
 namespace phistar::io {
@@ -44,6 +45,14 @@ struct AgitationSection {
   double max_reduced_pressure = engine::EdmdOptions{}.max_reduced_pressure;
 };
 
+/// [dem]: the compaction stage. Stiffness is the level κ of PROTOCOL.md §3 for both laws (Hertz: Ẽ = κ^{3/2} P).
+struct DemSection {
+  engine::dem::DemOptions options;  ///< defaults from the engine
+  double stiffness_level = 1e4;     ///< κ
+  double max_time = 2000.0;         ///< τ cap: a run that reaches it is reported as not equilibrated
+  double progress_interval = 10.0;  ///< τ between progress lines
+};
+
 struct Job {
   std::string file;  ///< path as given (for messages)
   std::string name;
@@ -52,10 +61,14 @@ struct Job {
   SystemSection system;
   PlacementSection placement;
   AgitationSection agitation;
+  bool has_dem = false;
+  DemSection dem;
   std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing
 
   /// Source line of a key (its table's line, or 1 when neither is known).
   long line_of(const std::string& key) const;
+  /// The DEM stage's options (throws JobError when the job has no [dem] table).
+  engine::dem::DemOptions dem_options() const;
   /// The seeding stage's input for sample `sample` (stream = sample index).
   engine::SeedSpec seed_spec(std::uint64_t sample) const;
   /// The resolved job as TOML text (every key explicit); parsing it gives the same Job.

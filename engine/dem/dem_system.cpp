@@ -117,6 +117,27 @@ EquilibriumCheck DemSystem::check() {
   return c;
 }
 
+std::vector<ContactRecord> DemSystem::contacts() const {
+  std::vector<ContactRecord> out;
+  for (std::size_t i = 0; i < p_.owned; ++i)
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::uint32_t j = list_.partner(k);
+      if (p_.gid[j] < p_.gid[i]) continue;  // each pair once, from its lower gid
+      const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
+      const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      const double contact = p_.radius[i] + p_.radius[j];
+      if (dist >= contact) continue;
+      double closing = 0.0;
+      for (int a = 0; a < 3; ++a) closing -= (p_.u[j][a] - p_.u[i][a] + cell_.strain_rate[a] * l[a]) * l[a] / dist;
+      const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+      out.push_back({p_.gid[i], p_.gid[j], options_.law.force(contact - dist, closing, m_eff, p_.radius[i] * p_.radius[j] / contact)});
+    }
+  std::sort(out.begin(), out.end(), [](const ContactRecord& x, const ContactRecord& y) {
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+  return out;
+}
+
 EquilibriumCheck DemSystem::run_to_equilibrium(std::uint64_t max_steps) {
   const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.5 / dt_)));
   EquilibriumCheck c = check();

@@ -51,6 +51,12 @@ struct DemOptions {
   double phi_drift_window = 10.0;      ///< in τ
 };
 
+/// One force-carrying contact, named by the grains' global ids (a < b).
+struct ContactRecord {
+  std::int64_t a, b;
+  double force;
+};
+
 struct EquilibriumCheck {
   double max_force = 0.0;         ///< over non-rattlers, in P⟨d⟩²
   double stress_error = 0.0;      ///< max_a |σ_aa / P_a − 1|
@@ -73,6 +79,8 @@ class DemSystem {
   /// Steps until check() passes (tested every 0.5 τ) or max_steps; returns the last check.
   EquilibriumCheck run_to_equilibrium(std::uint64_t max_steps);
 
+  /// Every touching pair once, in (a, b) gid order, with its normal force.
+  std::vector<ContactRecord> contacts() const;
   double packing_fraction() const;
   Eigen::Matrix3d stress() const { return stress_; }
   double time() const { return time_; }

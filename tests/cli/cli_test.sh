@@ -38,4 +38,28 @@ check "check prints the resolved job" "[ $rc -eq 0 ] && grep -q 'n_large = 104' 
 "$phistar" check "$work/resolved.toml" > "$work/resolved2.toml"
 check "resolved job is a valid job, and a fixed point" "cmp -s '$work/resolved.toml' '$work/resolved2.toml'"
 
+cat > "$work/tiny.toml" <<'JOB'
+[system]
+n = 256
+[placement]
+phi = 0.05
+[agitation]
+phi = 0.58
+growth_rate = 0.05
+[dem]
+stiffness = 1e4
+JOB
+"$phistar" run "$work/tiny.toml" -o "$work/run" > "$work/run.txt"; rc=$?
+check "run equilibrates and exits 0" "[ $rc -eq 0 ]"
+check "run prints Phi*, z* and rattlers" "grep -q 'Phi\* = .*z\* = .*rattlers = ' '$work/run.txt'"
+check "run writes result.json" "grep -q '\"equilibrated\": true' '$work/run/sample-0000/result.json'"
+if command -v h5dump > /dev/null; then
+  check "final.h5 holds the contact network" "h5dump -H -d /contacts/pairs '$work/run/sample-0000/final.h5' > /dev/null"
+fi
+"$phistar" run "$work/tiny.toml" -o "$work/demo.h5/run" 2> "$work/err3.txt"; rc=$?  # a file in the way
+check "run with an unwritable output exits 2" "[ $rc -eq 2 ]"
+sed '/^\[dem\]/,$d' "$work/tiny.toml" > "$work/nodem.toml"
+"$phistar" run "$work/nodem.toml" -o "$work/run2" 2> "$work/err4.txt"; rc=$?
+check "run without [dem] exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'missing table \[dem\]' '$work/err4.txt'"
+
 exit $fail

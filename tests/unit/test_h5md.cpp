@@ -16,12 +16,12 @@ namespace fs = std::filesystem;
 using namespace phistar;
 
 namespace {
-io::SeedFile sample_file() {
+io::StateFile sample_file() {
   engine::SeedSpec spec;
   spec.composition = engine::binary_composition(300, 3.0, 0.5);
   spec.phi0 = 0.05, spec.phi1 = 0.5, spec.growth_rate = 0.05;
   engine::SeedReport r = engine::run_seeding(spec);
-  io::SeedFile f;
+  io::StateFile f;
   f.state = r.state;
   f.observables = {{"packing_fraction", r.packing_fraction}, {"collisions_per_particle", r.collisions_per_particle},
                    {"reduced_pressure", r.reduced_pressure}};
@@ -34,11 +34,11 @@ std::string temp_path(const char* name) { return (fs::temp_directory_path() / (s
 bool exists(hid_t file, const char* path) { return H5Lexists(file, path, H5P_DEFAULT) > 0; }
 }  // namespace
 
-TEST(SeedFile, RoundTripIsBitwise) {
-  const io::SeedFile f = sample_file();
+TEST(StateFile, RoundTripIsBitwise) {
+  const io::StateFile f = sample_file();
   const std::string path = temp_path("rt.h5");
-  io::write_seed_file(path, f);
-  const io::SeedFile g = io::read_seed_file(path);
+  io::write_state_file(path, f);
+  const io::StateFile g = io::read_state_file(path);
   ASSERT_EQ(g.state.size(), f.state.size());
   EXPECT_EQ(std::memcmp(&g.state.box, &f.state.box, sizeof(double)), 0);
   for (std::size_t i = 0; i < f.state.size(); ++i) {
@@ -53,9 +53,9 @@ TEST(SeedFile, RoundTripIsBitwise) {
   std::remove(path.c_str());
 }
 
-TEST(SeedFile, H5mdLayout) {
+TEST(StateFile, H5mdLayout) {
   const std::string path = temp_path("layout.h5");
-  io::write_seed_file(path, sample_file());
+  io::write_state_file(path, sample_file());
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
   for (const char* p : {"/h5md", "/h5md/creator", "/h5md/author", "/particles/all/box", "/particles/all/box/edges",
@@ -77,9 +77,9 @@ TEST(SeedFile, H5mdLayout) {
   std::remove(path.c_str());
 }
 
-TEST(SeedFile, WritesAtomicallyAndRejectsMissingDirectory) {
+TEST(StateFile, WritesAtomicallyAndRejectsMissingDirectory) {
   const std::string path = temp_path("atomic.h5");
-  io::write_seed_file(path, sample_file());
+  io::write_state_file(path, sample_file());
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(e.path().string().find(path + ".tmp"), std::string::npos) << "temporary left behind: " << e.path();
   EXPECT_THROW(io::check_writable("/nonexistent-dir/x.h5"), std::runtime_error);
@@ -87,11 +87,11 @@ TEST(SeedFile, WritesAtomicallyAndRejectsMissingDirectory) {
   std::remove(path.c_str());
 }
 
-TEST(SeedFile, ReadErrorsNameTheProblem) {
+TEST(StateFile, ReadErrorsNameTheProblem) {
   const std::string path = temp_path("bad.h5");
   { std::FILE* f = std::fopen(path.c_str(), "w"); std::fputs("not hdf5", f); std::fclose(f); }
   try {
-    io::read_seed_file(path);
+    io::read_state_file(path);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
