@@ -90,6 +90,10 @@ phi = 0.05
 [agitation]
 phi = 0.68
 collisions_per_grain = 300
+[dem]
+contact = "hertz"
+stiffness = 1e4
+stress = [1.2, 1, 1]
 )",
                                   "inline.toml");
   const std::string text = a.to_toml();
@@ -98,6 +102,11 @@ collisions_per_grain = 300
   EXPECT_EQ(b.system.composition.species[1].count, 25);
   EXPECT_EQ(b.agitation.skin, a.agitation.skin);
   EXPECT_NE(text.find("temperature_tolerance"), std::string::npos);  // defaults are explicit
+  EXPECT_NE(text.find("force_tolerance"), std::string::npos);
+  ASSERT_TRUE(b.has_dem);
+  EXPECT_EQ(b.dem_options().law.model, engine::dem::ContactModel::hertz);
+  EXPECT_DOUBLE_EQ(b.dem_options().law.stiffness, 1e6);  // Ẽ = κ^{3/2}
+  EXPECT_EQ(b.dem_options().target_stress[0], 1.2);
 }
 
 TEST(ResolvedJob, ExplicitSpeciesAreSortedAndNormalised) {
