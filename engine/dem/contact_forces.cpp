@@ -10,13 +10,13 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
                                    const ContactLaw& law) {
   ContactSums sums;
   const double inv_volume = 1.0 / cell.volume();
-  const Vec3 L = cell.length, rate = cell.strain_rate;
+  const Vec3 L = cell.length;
   // σ contributions f n ⊗ l = f |l| n ⊗ n are symmetric: accumulate the six independent components.
   double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, cx = 0, cy = 0, cz = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     double fx = 0.0, fy = 0.0, fz = 0.0;
-    const Vec3 si = p.s[i], ui = p.u[i];
-    const double ri = p.radius[i], mi = p.mass[i];
+    const Vec3 si = p.s[i];
+    const double ri = p.radius[i];
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.partner(k);
       const double lx = PeriodicCell::image(p.s[j][0] - si[0]) * L[0];
@@ -29,12 +29,8 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
       const double h = contact - dist;
       const double inv = 1.0 / dist;
       const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
-      // −(v_j − v_i)·n with v = u + ε̇ ∘ r
-      const double closing = -((p.u[j][0] - ui[0] + rate[0] * lx) * nx + (p.u[j][1] - ui[1] + rate[1] * ly) * ny +
-                               (p.u[j][2] - ui[2] + rate[2] * lz) * nz);
-      const double m_eff = mi * p.mass[j] / (mi + p.mass[j]);
+      const double f = pair_force(p, cell, law, i, j, Vec3{lx, ly, lz}, Vec3{nx, ny, nz}, dist);
       const double r_eff = ri * p.radius[j] / contact;
-      const double f = law.force(h, closing, m_eff, r_eff);
       fx -= f * nx, fy -= f * ny, fz -= f * nz;
       const double fl = f * dist;
       sxx += fl * nx * nx, syy += fl * ny * ny, szz += fl * nz * nz;

@@ -24,6 +24,17 @@ struct ContactSums {
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();
 };
 
+/// Normal force of the touching pair (i, j) with separation l = dist·n (from i to j, dist < r_i + r_j): the one
+/// place that turns geometry and velocities into a contact force.
+inline double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::size_t i,
+                         std::size_t j, const Vec3& l, const Vec3& n, double dist) {
+  const double contact = p.radius[i] + p.radius[j];
+  double closing = 0.0;  // −(v_j − v_i)·n with v = u + ε̇ ∘ r
+  for (int a = 0; a < 3; ++a) closing -= (p.u[j][a] - p.u[i][a] + cell.strain_rate[a] * l[a]) * n[a];
+  const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  return law.force(contact - dist, closing, m_eff, p.radius[i] * p.radius[j] / contact);
+}
+
 /// Overwrites p.force for the owned grains and returns the sums.
 ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                    const ContactLaw& law);

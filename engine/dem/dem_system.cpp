@@ -125,12 +125,9 @@ std::vector<ContactRecord> DemSystem::contacts() const {
       if (p_.gid[j] < p_.gid[i]) continue;  // each pair once, from its lower gid
       const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
       const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
-      const double contact = p_.radius[i] + p_.radius[j];
-      if (dist >= contact) continue;
-      double closing = 0.0;
-      for (int a = 0; a < 3; ++a) closing -= (p_.u[j][a] - p_.u[i][a] + cell_.strain_rate[a] * l[a]) * l[a] / dist;
-      const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-      out.push_back({p_.gid[i], p_.gid[j], options_.law.force(contact - dist, closing, m_eff, p_.radius[i] * p_.radius[j] / contact)});
+      if (dist >= p_.radius[i] + p_.radius[j]) continue;
+      const Vec3 n{l[0] / dist, l[1] / dist, l[2] / dist};
+      out.push_back({p_.gid[i], p_.gid[j], pair_force(p_, cell_, options_.law, i, j, l, n, dist)});
     }
   std::sort(out.begin(), out.end(), [](const ContactRecord& x, const ContactRecord& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;
