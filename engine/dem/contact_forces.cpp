@@ -38,7 +38,6 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
       const double kc = law.tangent_stiffness(h, r_eff);
       cx += kc * lx * lx * nx * nx, cy += kc * ly * ly * ny * ny, cz += kc * lz * lz * nz * nz;
       ++sums.contacts;
-      sums.max_overlap = std::max(sums.max_overlap, h / (2.0 * std::min(ri, p.radius[j])));
     }
     p.force[i] = {fx, fy, fz};
   }

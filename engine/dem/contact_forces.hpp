@@ -18,7 +18,6 @@ namespace phistar::engine::dem {
 struct ContactSums {
   Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();  ///< contact stress (1/V) Σ f n ⊗ l of the owned grains' halves
   std::size_t contacts = 0;                          ///< touching pairs seen from owned grains (each pair twice)
-  double max_overlap = 0.0;                          ///< largest h / (2 r_min of the pair)
   /// Affine stiffness of the network per axis, C_a = (1/V) Σ k_c n_a² l_a²: the stress change per unit strain
   /// if every grain followed the cell. The pressure controller divides by it, so its gain needs no tuning to κ.
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();

@@ -40,9 +40,6 @@ struct DemOptions {
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
   /// multiplied by this factor (0: start from rest, the quasi-static compression of the paper).
   double initial_velocity_scale = 0.0;
-  /// Background damping rate of the fluctuating velocities, in 1/τ (0: contact damping only). It changes the path,
-  /// not what an equilibrium is.
-  double background_damping = 0.0;
   // Equilibrium criteria (PROTOCOL.md §3)
   double force_tolerance = 1e-4;       ///< max |net force| on a non-rattler / (P ⟨d⟩²)
   double stress_tolerance = 1e-4;      ///< max |σ_aa / P_a − 1|

@@ -69,7 +69,6 @@ EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
 void EventDrivenMd::set_growth_rate(double gamma) {
   if (gamma < 0.0) throw std::invalid_argument("growth rate must be ≥ 0");
   synchronise();
-  gamma_ = gamma;
   // γ is a ratio of speeds: d(d_min)/dt over the thermal speed sqrt(kT0/m_min) (m_min = 1).
   g_ = gamma * std::sqrt(ke_target_ / (1.5 * static_cast<double>(n_))) / base_min_;
   predict_all();

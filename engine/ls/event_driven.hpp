@@ -60,7 +60,6 @@ class EventDrivenMd {
 
   /// γ = (d d_min/dt) / sqrt(kT0/m_min); 0 for fixed-Φ elastic dynamics.
   void set_growth_rate(double gamma);
-  double growth_rate() const { return gamma_; }
 
   /// Runs until n more collisions have happened.
   void run_collisions(std::uint64_t n);
@@ -143,7 +142,7 @@ class EventDrivenMd {
   std::vector<std::int32_t> partner_;
   std::vector<std::uint32_t> partner_count_, count_;
   // clock and growth
-  double now_ = 0.0, s_ref_ = 1.0, skin_built_ = 0.0, g_ = 0.0, gamma_ = 0.0, base_min_, base_max_, phi_unit_;
+  double now_ = 0.0, s_ref_ = 1.0, skin_built_ = 0.0, g_ = 0.0, base_min_, base_max_, phi_unit_;
   double ke_, ke_target_;
   // collision virial window
   double virial_ = 0.0, kt_time_ = 0.0;
