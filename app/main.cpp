@@ -4,8 +4,11 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <cstdio>
+#include <exception>
 #include <string>
 
+#include "communicator.hpp"
 #include "run_command.hpp"
 #include "seed_command.hpp"
 #include "version.hpp"
@@ -38,6 +41,15 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*seed) return phistar::app::seed_command(job, output, sample);
-  if (*run) return phistar::app::run_command(job, outdir, sample);
+  if (*run) {
+    phistar::decomposition::MpiSession mpi(&argc, &argv);
+    try {
+      return phistar::app::run_command(job, outdir, sample);
+    } catch (const std::exception& e) {
+      // Past the point where ranks agree on errors: one rank's failure would leave the others waiting.
+      std::fprintf(stderr, "error (rank %d): %s\n", phistar::decomposition::Communicator::world().rank(), e.what());
+      phistar::decomposition::Communicator::world().abort(1);
+    }
+  }
   return phistar::app::check_command(job);
 }

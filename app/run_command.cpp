@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "run_command.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
+#include <memory>
+#include <span>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,7 +14,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "communicator.hpp"
 #include "dem/dem_system.hpp"
+#include "gather.hpp"
+#include "metis_partition.hpp"
+#include "mpi_domain.hpp"
+#include "partition.hpp"
 #include "h5md_file.hpp"
 #include "job.hpp"
 #include "job_error.hpp"
@@ -31,78 +41,124 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-/// A run started under mpirun with several ranks would have every rank redo the same sample into the same files.
-int ranks_from_launcher() {
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-    if (const char* v = std::getenv(var)) return std::atoi(v);
-  return 1;
+/// The partition of the job's choice, made on rank 0 from the seeded state and broadcast (METIS is not run
+/// on every rank: its result must be the same everywhere).
+std::shared_ptr<const decomposition::Partition> make_partition(const io::Job& job, const decomposition::Communicator& comm,
+                                                               const engine::HardSphereState& seed) {
+  std::array<double, 4> geometry{seed.box, 0.0, 0.0, 0.0};  // box, largest diameter
+  for (double d : seed.diameter) geometry[1] = std::max(geometry[1], d);
+  comm.broadcast(geometry);
+  const engine::Vec3 lengths{geometry[0], geometry[0], geometry[0]};
+  if (job.dem.partition == "grid")
+    return std::make_shared<decomposition::RankGrid>(decomposition::RankGrid::dims_for(comm.size(), lengths));
+  const auto blocks = decomposition::block_grid(lengths, geometry[1] + job.dem.options.skin);
+  std::vector<std::int32_t> owners(static_cast<std::size_t>(blocks[0]) * blocks[1] * blocks[2], 0);
+  std::int32_t failed = 0;
+  if (comm.rank() == 0) {
+    try {
+      const auto part = decomposition::metis_partition(blocks, decomposition::block_work(seed, blocks), comm.size());
+      std::copy(part.owners().begin(), part.owners().end(), owners.begin());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      failed = 1;
+    }
+  }
+  comm.broadcast(std::span<std::int32_t>(&failed, 1));
+  if (failed) throw std::runtime_error("no partition");
+  comm.broadcast(owners);
+  return std::make_shared<decomposition::BlockPartition>(blocks, std::vector<int>(owners.begin(), owners.end()), comm.size());
+}
+
+/// Rank 0's status, on every rank.
+int shared_status(const decomposition::Communicator& comm, int status) {
+  std::int32_t s = status;
+  comm.broadcast(std::span<std::int32_t>(&s, 1));
+  return s;
 }
 }  // namespace
 
 int run_command(const std::string& job_path, const std::string& outdir, std::uint64_t sample) {
   const auto wall0 = std::chrono::steady_clock::now();
-  if (ranks_from_launcher() > 1) {
-    std::fprintf(stderr, "error: phistar run has no MPI decomposition yet (issue #3): run it on one rank\n");
-    return kBadInput;
-  }
+  const auto comm = decomposition::Communicator::world();
+  const bool root = comm.rank() == 0;
   io::Job job;
   engine::dem::DemOptions options;
   char name[32];
   std::snprintf(name, sizeof name, "sample-%04llu", static_cast<unsigned long long>(sample));
   const fs::path dir = fs::path(outdir) / name;
-  try {
-    job = io::load_job(job_path);
-    options = job.dem_options();
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
-    io::check_writable((dir / "final.h5").string());
-  } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kBadInput;
+  // Rank 0 validates the job and the output directory, then hands every rank the resolved job.
+  std::string resolved;
+  int status = 0;
+  if (root) {
+    try {
+      job = io::load_job(job_path);
+      options = job.dem_options();
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
+      io::check_writable((dir / "final.h5").string());
+      resolved = job.to_toml();
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      status = kBadInput;
+    }
   }
+  if ((status = shared_status(comm, status)) != 0) return status;
+  comm.broadcast(resolved);
+  if (!root) job = io::parse_job(resolved, job_path), options = job.dem_options();
 
+  // The serial LS stage on rank 0.
   engine::SeedReport seed;
-  if (const int status = seed_stage(job, sample, seed); status != 0) return status;
-  std::printf("phistar run: %s (sample %llu)\n", job.name.c_str(), static_cast<unsigned long long>(sample));
-  print_seed_summary(job, seed);
+  if (root) {
+    status = seed_stage(job, sample, seed);
+    if (status == 0) {
+      std::printf("phistar run: %s (sample %llu, %d rank%s)\n", job.name.c_str(), static_cast<unsigned long long>(sample),
+                  comm.size(), comm.size() > 1 ? "s" : "");
+      print_seed_summary(job, seed);
+    }
+  }
+  if ((status = shared_status(comm, status)) != 0) return status;
 
-  engine::dem::DemSystem dem(seed.state, options);
+  std::shared_ptr<const decomposition::Partition> partition;
+  try {
+    partition = make_partition(job, comm, seed.state);
+  } catch (const std::exception&) {
+    return 1;
+  }
+  decomposition::MpiDomain domain(comm, partition);
+  engine::dem::DemSystem dem(seed.state, options, domain);
+  seed.state = {};  // scattered: rank 0 no longer needs the whole state
   const double interval = job.dem.progress_interval, cap = job.dem.max_time;
-  std::printf("  dem         %s contacts, kappa = %g, dt = %.3g tau; progress every %g tau, cap %g tau\n",
-              options.law.model == engine::dem::ContactModel::hertz ? "Hertz" : "linear", job.dem.stiffness_level,
-              dem.time_step(), interval, cap);
+  if (root)
+    std::printf("  dem         %s contacts, kappa = %g, dt = %.3g tau; %s; progress every %g tau, cap %g tau\n",
+                options.law.model == engine::dem::ContactModel::hertz ? "Hertz" : "linear", job.dem.stiffness_level,
+                dem.time_step(), partition->describe().c_str(), interval, cap);
   const auto dem0 = std::chrono::steady_clock::now();
   engine::dem::EquilibriumCheck c = dem.check();
   while (!c.equilibrated && dem.time() < cap) {
     const auto target = dem.steps() + static_cast<std::uint64_t>(std::ceil(std::min(interval, cap - dem.time()) / dem.time_step()));
     c = dem.run_to_equilibrium(target);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem0).count();
-    std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
-                "(%.0f s; at most %.0f s more to the cap)\n",
-                dem.time(), dem.packing_fraction(), c.stress_error, c.kinetic_per_grain, c.max_force, c.rattlers,
-                elapsed, elapsed / dem.time() * (cap - dem.time()));
-    std::fflush(stdout);
+    if (root) {
+      std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
+                  "(%.0f s; at most %.0f s more to the cap)\n",
+                  dem.time(), dem.packing_fraction(), c.stress_error, c.kinetic_per_grain, c.max_force, c.rattlers,
+                  elapsed, elapsed / dem.time() * (cap - dem.time()));
+      std::fflush(stdout);
+    }
   }
 
-  const auto contacts = dem.contacts();
-  const auto& p = dem.particles();
-  const std::size_t n = p.owned;
+  const auto contacts = decomposition::gather_contacts(comm, dem);
+  io::StateFile f;
+  f.state = decomposition::gather_state(comm, dem);
+  if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
+  const std::size_t n = dem.grains();
   const double z = 2.0 * static_cast<double>(contacts.size()) / static_cast<double>(n);
   const double z_star = n > c.rattlers ? 2.0 * static_cast<double>(c.contacts) / static_cast<double>(n - c.rattlers) : 0.0;
   const double rattler_fraction = static_cast<double>(c.rattlers) / static_cast<double>(n);
   const double pressure = dem.stress().trace() / 3.0;
 
-  io::StateFile f;
-  auto& st = f.state;
-  const auto& cell = dem.cell();
-  f.edges = cell.length;
-  st.box = cell.length[0];
-  st.position.resize(n), st.velocity = p.u, st.diameter.resize(n), st.species = p.species, st.id = p.gid;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) st.position[i][a] = p.s[i][a] * cell.length[a];
-    st.diameter[i] = 2.0 * p.radius[i];
-  }
+  f.edges = dem.cell().length;
   for (const auto& k : contacts) f.contact_pairs.push_back({k.a, k.b}), f.contact_force.push_back(k.force);
   f.job_text = job.to_toml();
   f.observables = {{"packing_fraction", dem.packing_fraction()}, {"pressure", pressure},
@@ -122,7 +178,8 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
       {"steps", dem.steps()},
       {"tau", dem.time()},
       {"wall_seconds", wall},
-      {"ranks", 1},
+      {"ranks", comm.size()},
+      {"partition", partition->describe()},
       {"criteria",
        {{"max_unbalanced_force", c.max_force}, {"stress_error", c.stress_error},
         {"kinetic_per_grain", c.kinetic_per_grain}, {"phi_drift", c.phi_drift}}},

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// `phistar run JOB.toml -o OUTDIR`: seeding (LS stage) then DEM compaction to equilibrium, one sample, on one
-/// process for now (the MPI decomposition of issue #3 is not in yet). Writes OUTDIR/sample-KKKK/final.h5 and
-/// result.json and prints Φ*, z* and the rattler fraction.
+/// `phistar run JOB.toml -o OUTDIR` (alone or under `mpirun -np K`): seeding (the serial LS stage, on rank 0),
+/// scatter, then the DEM compaction to equilibrium on every rank of MPI_COMM_WORLD; rank 0 writes
+/// OUTDIR/sample-KKKK/final.h5 and result.json and prints progress lines and Φ*, z*, the rattler fraction.
+/// Collective: every rank calls it (MPI initialised by the caller).
 #pragma once
 
 #include <cstdint>

@@ -3,6 +3,10 @@
 
 #include <mpi.h>
 
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <stdexcept>
 
 namespace phistar::decomposition {
@@ -16,6 +20,28 @@ void broadcast_vector(std::vector<T>& v, MPI_Datatype type, int width, int root,
   MPI_Bcast(&n, 1, MPI_UINT64_T, root, comm);
   v.resize(n);
   if (n > 0) MPI_Bcast(v.data(), static_cast<int>(n) * width, type, root, comm);
+}
+
+int as_count(std::size_t n) {
+  if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("MPI message above 2 GiB");
+  return static_cast<int>(n);
+}
+
+/// Offsets (size + 1) → MPI's int counts and displacements.
+void counts_of(const std::vector<std::size_t>& offset, std::vector<int>& count, std::vector<int>& displ) {
+  const std::size_t ranks = offset.size() - 1;
+  count.resize(ranks), displ.resize(ranks);
+  for (std::size_t r = 0; r < ranks; ++r) count[r] = as_count(offset[r + 1] - offset[r]), displ[r] = as_count(offset[r]);
+}
+
+void sum_fixed(void* in, void* inout, int* len, MPI_Datatype*) {
+  for (int k = 0; k < *len; ++k) {
+    engine::dem::FixedPoint a, b;
+    std::memcpy(&a, static_cast<char*>(in) + 16 * k, 16);
+    std::memcpy(&b, static_cast<char*>(inout) + 16 * k, 16);
+    b += a;
+    std::memcpy(static_cast<char*>(inout) + 16 * k, &b, 16);
+  }
 }
 }  // namespace
 
@@ -34,7 +60,24 @@ Communicator Communicator::world() {
   return Communicator(reinterpret_cast<void*>(MPI_COMM_WORLD), rank, size);
 }
 
+Communicator Communicator::self() { return Communicator(reinterpret_cast<void*>(MPI_COMM_SELF), 0, 1); }
+
+Communicator Communicator::split(int colour) const {
+  // The new communicator lives until MPI_Finalize (phistar makes a handful per run).
+  MPI_Comm out;
+  MPI_Comm_split(as_comm(comm_), colour, rank_, &out);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(out, &rank);
+  MPI_Comm_size(out, &size);
+  return Communicator(reinterpret_cast<void*>(out), rank, size);
+}
+
 void Communicator::barrier() const { MPI_Barrier(as_comm(comm_)); }
+
+void Communicator::abort(int code) const {
+  MPI_Abort(as_comm(comm_), code);
+  std::abort();  // MPI_Abort does not return; this tells the compiler so
+}
 
 void Communicator::broadcast(std::string& text, int root) const {
   std::vector<char> bytes(text.begin(), text.end());
@@ -52,9 +95,90 @@ void Communicator::broadcast(engine::HardSphereState& s, int root) const {
   broadcast_vector(s.id, MPI_INT64_T, 1, root, c);
 }
 
+void Communicator::broadcast(std::span<double> values, int root) const {
+  MPI_Bcast(values.data(), as_count(values.size()), MPI_DOUBLE, root, as_comm(comm_));
+}
+
+void Communicator::broadcast(std::span<std::int32_t> values, int root) const {
+  MPI_Bcast(values.data(), as_count(values.size()), MPI_INT32_T, root, as_comm(comm_));
+}
+
 std::int64_t Communicator::sum(std::int64_t value) const {
   std::int64_t out = 0;
   MPI_Allreduce(&value, &out, 1, MPI_INT64_T, MPI_SUM, as_comm(comm_));
+  return out;
+}
+
+void Communicator::sum(std::span<engine::dem::FixedPoint> values) const {
+  if (size_ == 1 || values.empty()) return;
+  static_assert(sizeof(engine::dem::FixedPoint) == 16);
+  // MPI has no 128-bit integer: a 16-byte contiguous type and a commutative user operation (integer addition
+  // is associative, so the reduction tree cannot change the result).
+  static MPI_Datatype type = [] {
+    MPI_Datatype t;
+    MPI_Type_contiguous(16, MPI_BYTE, &t);
+    MPI_Type_commit(&t);
+    return t;
+  }();
+  static MPI_Op op = [] {
+    MPI_Op o;
+    MPI_Op_create(&sum_fixed, 1, &o);
+    return o;
+  }();
+  std::vector<engine::dem::FixedPoint> out(values.size());
+  MPI_Allreduce(values.data(), out.data(), as_count(values.size()), type, op, as_comm(comm_));
+  std::copy(out.begin(), out.end(), values.begin());
+}
+
+double Communicator::max(double value) const {
+  double out = value;
+  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, as_comm(comm_));
+  return out;
+}
+
+double Communicator::min(double value) const {
+  double out = value;
+  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MIN, as_comm(comm_));
+  return out;
+}
+
+bool Communicator::any(bool value) const {
+  int v = value ? 1 : 0, out = 0;
+  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, as_comm(comm_));
+  return out != 0;
+}
+
+std::vector<std::byte> Communicator::exchange(const std::vector<std::byte>& send,
+                                              const std::vector<std::size_t>& send_offset,
+                                              std::vector<std::size_t>& recv_offset) const {
+  std::vector<int> scount, sdispl, rcount(size_), rdispl(size_);
+  counts_of(send_offset, scount, sdispl);
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, as_comm(comm_));
+  recv_offset.assign(size_ + 1, 0);
+  for (int r = 0; r < size_; ++r) recv_offset[r + 1] = recv_offset[r] + static_cast<std::size_t>(rcount[r]);
+  std::vector<std::byte> recv(recv_offset.back());
+  exchange(send, send_offset, recv, recv_offset);
+  return recv;
+}
+
+void Communicator::exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
+                            std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset) const {
+  std::vector<int> scount, sdispl, rcount, rdispl;
+  counts_of(send_offset, scount, sdispl);
+  counts_of(recv_offset, rcount, rdispl);
+  MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_BYTE, recv.data(), rcount.data(), rdispl.data(),
+                MPI_BYTE, as_comm(comm_));
+}
+
+std::vector<std::byte> Communicator::gather(const std::vector<std::byte>& mine, int root) const {
+  int n = as_count(mine.size());
+  std::vector<int> counts(size_), displ(size_);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, as_comm(comm_));
+  std::size_t total = 0;
+  if (rank_ == root)
+    for (int r = 0; r < size_; ++r) displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
+  std::vector<std::byte> out(total);
+  MPI_Gatherv(mine.data(), n, MPI_BYTE, out.data(), counts.data(), displ.data(), MPI_BYTE, root, as_comm(comm_));
   return out;
 }
 

@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
 /// The only home of raw MPI: a session guard and a thin communicator. Everything here is collective — all ranks
-/// of the communicator must call it, in the same order. For now it carries what the seeding stage needs
-/// (broadcasting the job and a seeded state from rank 0); the DEM stage adds halo and migration plans beside it.
-/// Cost: one MPI_Bcast per call (two for variable-length data: size, then payload).
+/// of the communicator must call it, in the same order (except rank()/size()). Payloads of variable structure
+/// travel as bytes of trivially copyable records; the caller owns their layout.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "dem/exact_sum.hpp"
 #include "hard_sphere_state.hpp"
 
 namespace phistar::decomposition {
@@ -22,20 +24,39 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
 };
 
-/// MPI_COMM_WORLD (or a sub-communicator later) with the collectives phistar uses.
+/// MPI_COMM_WORLD, MPI_COMM_SELF or a split of one, with the collectives phistar uses.
 class Communicator {
  public:
   static Communicator world();
+  static Communicator self();
+  /// Collective: ranks with the same colour form a new communicator, ordered by their rank here.
+  Communicator split(int colour) const;
   int rank() const { return rank_; }
   int size() const { return size_; }
-  /// Collective: all ranks must call.
   void barrier() const;
-  /// Collective: all ranks must call; `text` on `root` is copied to every rank.
+  /// Not collective: ends every process of the job (MPI_Abort), for an error only one rank has seen.
+  [[noreturn]] void abort(int code) const;
+  /// `text` on `root` is copied to every rank.
   void broadcast(std::string& text, int root = 0) const;
-  /// Collective: all ranks must call; every array of `s` on `root` is copied bit for bit to every rank.
+  /// Every array of `s` on `root` is copied bit for bit to every rank.
   void broadcast(engine::HardSphereState& s, int root = 0) const;
-  /// Collective: all ranks must call; exact integer sum.
+  void broadcast(std::span<double> values, int root = 0) const;
+  void broadcast(std::span<std::int32_t> values, int root = 0) const;
+  /// Exact sums, identical on every rank.
   std::int64_t sum(std::int64_t value) const;
+  void sum(std::span<engine::dem::FixedPoint> values) const;
+  double max(double value) const;
+  double min(double value) const;
+  bool any(bool value) const;
+  /// Personalised exchange: send[send_offset[r] .. send_offset[r + 1]) goes to rank r; returns what every rank
+  /// sent here, concatenated in rank order, with recv_offset filled (size() + 1 entries).
+  std::vector<std::byte> exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
+                                  std::vector<std::size_t>& recv_offset) const;
+  /// Exchange with counts known on both sides (the ghost refresh): recv must already have the right size.
+  void exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
+                std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset) const;
+  /// Concatenation on `root` of every rank's bytes, in rank order (empty elsewhere).
+  std::vector<std::byte> gather(const std::vector<std::byte>& mine, int root = 0) const;
 
  private:
   Communicator(void* comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}

@@ -285,7 +285,9 @@ void read_dem(const toml::table& root, Job& job) {
   const auto pwin = s.number("phi_drift_window", 0.0, 1e6, true, false, "in τ");
   const auto tmax = s.number("max_time", 0.0, 1e9, true, false, "cap of the compaction time, in τ");
   const auto every = s.number("progress_interval", 0.0, 1e9, true, false, "τ between progress lines");
+  const auto partition = s.choice("partition", {"grid", "metis"});
   s.reject_unknown();
+  if (partition) d.partition = *partition;
   if (contact) o.law.model = *contact == "hertz" ? engine::dem::ContactModel::hertz : engine::dem::ContactModel::linear;
   if (kappa) d.stiffness_level = *kappa;
   o.law.stiffness = o.law.model == engine::dem::ContactModel::hertz ? std::pow(d.stiffness_level, 1.5) : d.stiffness_level;
@@ -452,7 +454,8 @@ std::string Job::to_toml() const {
                                    {"phi_drift_tolerance", o.phi_drift_tolerance},
                                    {"phi_drift_window", o.phi_drift_window},
                                    {"max_time", dem.max_time},
-                                   {"progress_interval", dem.progress_interval}});
+                                   {"progress_interval", dem.progress_interval},
+                                   {"partition", dem.partition}});
   }
   std::ostringstream out;
   out << toml::toml_formatter(root);

@@ -51,6 +51,9 @@ struct DemSection {
   double stiffness_level = 1e4;     ///< κ
   double max_time = 2000.0;         ///< τ cap: a run that reaches it is reported as not equilibrated
   double progress_interval = 10.0;  ///< τ between progress lines
+  /// How `phistar run` splits the cell over MPI ranks: "grid" (a 3D rank grid of equal slabs, least cut area) or
+  /// "metis" (METIS k-way partition of a block grid weighted by the seeded grains). Results do not depend on it.
+  std::string partition = "grid";
 };
 
 struct Job {

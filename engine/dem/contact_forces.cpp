@@ -6,15 +6,15 @@
 
 namespace phistar::engine::dem {
 
-ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
-                                   const ContactLaw& law) {
-  ContactSums sums;
-  const double inv_volume = 1.0 / cell.volume();
+GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
+                                 const ContactLaw& law) {
+  GrainSums sums;
+  auto& v = sums.v;
   const Vec3 L = cell.length;
-  // σ contributions f n ⊗ l = f |l| n ⊗ n are symmetric: accumulate the six independent components.
-  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, cx = 0, cy = 0, cz = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     double fx = 0.0, fy = 0.0, fz = 0.0;
+    // f n ⊗ l = f |l| n ⊗ n is symmetric: six components.
+    double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, cx = 0, cy = 0, cz = 0;
     const Vec3 si = p.s[i];
     const double ri = p.radius[i];
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
@@ -32,29 +32,43 @@ ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, co
       const double f = pair_force(p, cell, law, i, j, Vec3{lx, ly, lz}, Vec3{nx, ny, nz}, dist);
       const double r_eff = ri * p.radius[j] / contact;
       fx -= f * nx, fy -= f * ny, fz -= f * nz;
-      const double fl = f * dist;
+      const double fl = 0.5 * f * dist;  // half: the partner adds the other half
       sxx += fl * nx * nx, syy += fl * ny * ny, szz += fl * nz * nz;
       sxy += fl * nx * ny, sxz += fl * nx * nz, syz += fl * ny * nz;
-      const double kc = law.tangent_stiffness(h, r_eff);
+      const double kc = 0.5 * law.tangent_stiffness(h, r_eff);
       cx += kc * lx * lx * nx * nx, cy += kc * ly * ly * ny * ny, cz += kc * lz * lz * nz * nz;
       ++sums.contacts;
     }
     p.force[i] = {fx, fy, fz};
+    const double m = p.mass[i];
+    const Vec3& u = p.u[i];
+    const double terms[GrainSums::kSize] = {sxx, syy, szz, sxy, sxz, syz, cx, cy, cz,
+                                            m * u[0] * u[0], m * u[1] * u[1], m * u[2] * u[2],
+                                            m * u[0] * u[1], m * u[0] * u[2], m * u[1] * u[2]};
+    for (int c = 0; c < GrainSums::kSize; ++c) v[c] += to_fixed(terms[c]);
   }
-  const double half = 0.5 * inv_volume;  // each pair is seen from both sides
-  sums.stress << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-  sums.stress *= half;
-  sums.stiffness << cx, cy, cz;
-  sums.stiffness *= half;
   return sums;
 }
 
-Eigen::Matrix3d kinetic_stress(const DemParticles& p, const PeriodicCell& cell) {
-  Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < p.owned; ++i)
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) k(a, b) += p.mass[i] * p.u[i][a] * p.u[i][b];
-  return k / cell.volume();
+namespace {
+Eigen::Matrix3d symmetric(const std::array<FixedPoint, GrainSums::kSize>& v, int at, double scale) {
+  const double xx = from_fixed(v[at]), yy = from_fixed(v[at + 1]), zz = from_fixed(v[at + 2]);
+  const double xy = from_fixed(v[at + 3]), xz = from_fixed(v[at + 4]), yz = from_fixed(v[at + 5]);
+  Eigen::Matrix3d m;
+  m << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return m * scale;
+}
+}  // namespace
+
+Eigen::Matrix3d GrainSums::stress(double volume) const {
+  return symmetric(v, kStress, 1.0 / volume) + kinetic(volume);
+}
+
+Eigen::Matrix3d GrainSums::kinetic(double volume) const { return symmetric(v, kKinetic, 1.0 / volume); }
+
+Eigen::Vector3d GrainSums::stiffness(double volume) const {
+  return Eigen::Vector3d(from_fixed(v[kStiffness]), from_fixed(v[kStiffness + 1]), from_fixed(v[kStiffness + 2])) /
+         volume;
 }
 
 }  // namespace phistar::engine::dem

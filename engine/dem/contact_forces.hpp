@@ -2,25 +2,37 @@
 /// Contact forces and the contact part of the stress tensor, for the owned grains of a DemParticles set.
 /// Each owned grain sums its own contacts over its full neighbour list, in partner-gid order, so its force is a
 /// fixed sequence of floating-point additions whatever the decomposition; each pair therefore adds half of its
-/// f n ⊗ l to the stress from each side (σ = (1/V) Σ_c f_c n_c ⊗ l_c, compression positive).
+/// f n ⊗ l to the stress from each side (σ = (1/V) Σ_c f_c n_c ⊗ l_c, compression positive). Each grain's share
+/// of the global sums is rounded to fixed point (exact_sum.hpp) before it is added, so that the totals — which
+/// drive the pressure controller — are the same bits for any split of the grains over ranks.
 /// The relative velocity of a pair includes the affine part ε̇ ∘ l of the deforming cell.
 /// Cost: one pass over the lists; ~60 flops per listed pair, a square root per touching pair.
 #pragma once
 
 #include <Eigen/Dense>
 
+#include <array>
+
 #include "dem/contact_law.hpp"
+#include "dem/exact_sum.hpp"
 #include "dem/dem_particles.hpp"
 #include "dem/neighbour_list.hpp"
 
 namespace phistar::engine::dem {
 
-struct ContactSums {
-  Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();  ///< contact stress (1/V) Σ f n ⊗ l of the owned grains' halves
-  std::size_t contacts = 0;                          ///< touching pairs seen from owned grains (each pair twice)
-  /// Affine stiffness of the network per axis, C_a = (1/V) Σ k_c n_a² l_a²: the stress change per unit strain
-  /// if every grain followed the cell. The pressure controller divides by it, so its gain needs no tuning to κ.
-  Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();
+/// Fixed-point sums over grains, each grain's term rounded once (reduced over ranks as integers).
+///   [0, 6)   Σ f |l| n⊗n (xx yy zz xy xz yz), each pair half from each side; σ_contact = this / V
+///   [6, 9)   affine stiffness Σ k_c l_a² n_a², halves likewise: C_a = this / V, the stress change per unit
+///            strain if every grain followed the cell; the pressure controller divides by it, so its gain
+///            needs no tuning to κ
+///   [9, 15)  Σ m u⊗u (kinetic stress × V)
+struct GrainSums {
+  static constexpr int kStress = 0, kStiffness = 6, kKinetic = 9, kSize = 15;
+  std::array<FixedPoint, kSize> v{};
+  std::size_t contacts = 0;  ///< touching pairs seen from this rank's owned grains (each pair from both sides)
+  Eigen::Matrix3d stress(double volume) const;   ///< contact + kinetic
+  Eigen::Matrix3d kinetic(double volume) const;
+  Eigen::Vector3d stiffness(double volume) const;
 };
 
 /// Normal force of the touching pair (i, j) with separation l = dist·n (from i to j, dist < r_i + r_j): the one
@@ -34,11 +46,8 @@ inline double pair_force(const DemParticles& p, const PeriodicCell& cell, const 
   return law.force(contact - dist, closing, m_eff, p.radius[i] * p.radius[j] / contact);
 }
 
-/// Overwrites p.force for the owned grains and returns the sums.
-ContactSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
-                                   const ContactLaw& law);
-
-/// Kinetic stress (1/V) Σ m u ⊗ u of the owned grains.
-Eigen::Matrix3d kinetic_stress(const DemParticles& p, const PeriodicCell& cell);
+/// Overwrites p.force for the owned grains and returns this rank's sums (contacts, stiffness and kinetic terms).
+GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
+                                 const ContactLaw& law);
 
 }  // namespace phistar::engine::dem

@@ -3,6 +3,15 @@
 
 namespace phistar::engine::dem {
 
+void DemParticles::append(const GrainRecord& g) {
+  s.push_back(g.s), u.push_back(g.u), force.push_back(Vec3{0, 0, 0});
+  radius.push_back(g.radius), mass.push_back(g.mass), gid.push_back(g.gid), species.push_back(g.species);
+}
+
+void DemParticles::resize(std::size_t n) {
+  s.resize(n), u.resize(n), force.resize(n), radius.resize(n), mass.resize(n), gid.resize(n), species.resize(n);
+}
+
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell) {
   cell.length = {state.box, state.box, state.box};
   cell.strain_rate = {0.0, 0.0, 0.0};

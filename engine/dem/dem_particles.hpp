@@ -13,6 +13,15 @@
 
 namespace phistar::engine::dem {
 
+/// Everything that travels with a grain when it changes owner or is copied as a ghost (trivially copyable, so
+/// it goes over MPI as bytes). Per-contact history (friction, later) will travel beside it keyed by partner gid.
+struct GrainRecord {
+  Vec3 s, u;
+  double radius, mass;
+  std::int64_t gid;
+  std::int32_t species;
+};
+
 struct DemParticles {
   std::vector<Vec3> s;  ///< reduced positions in [0, 1)³
   std::vector<Vec3> u;  ///< peculiar velocities
@@ -23,6 +32,26 @@ struct DemParticles {
   std::size_t owned = 0;  ///< grains [0, owned) are owned, the rest ghosts
 
   std::size_t size() const { return s.size(); }
+  GrainRecord record(std::size_t i) const { return {s[i], u[i], radius[i], mass[i], gid[i], species[i]}; }
+  /// Appends a grain (force zeroed); the caller keeps `owned` right.
+  void append(const GrainRecord& g);
+  /// Keeps the grains for which keep(i) is true, in order, among the owned ones, and drops every ghost.
+  template <typename Keep>
+  void retain_owned(Keep keep) {
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < owned; ++i)
+      if (keep(i)) {
+        s[w] = s[i], u[w] = u[i], force[w] = force[i], radius[w] = radius[i], mass[w] = mass[i];
+        gid[w] = gid[i], species[w] = species[i];
+        ++w;
+      }
+    resize(w);
+    owned = w;
+  }
+  void truncate_to_owned() { resize(owned); }
+
+ private:
+  void resize(std::size_t n);
 };
 
 /// Owned grains and cubic cell from a seeded hard-sphere state (units of PROTOCOL.md §3, masses ∝ d³).

@@ -5,42 +5,72 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace phistar::engine::dem {
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
-    : options_(options), list_(options.skin) {
+    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin) {
+  start(seed);
+}
+
+DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain)
+    : domain_(&domain), options_(options), list_(options.skin) {
+  start(seed);
+}
+
+void DemSystem::start(const HardSphereState& seed) {
   p_ = particles_from(seed, cell_);
+  domain_->broadcast(cell_.length);
   for (auto& u : p_.u)
     for (double& c : u) c *= options_.initial_velocity_scale;
-  double r_min = p_.radius[0], m_min = p_.mass[0];
+  double r_min = INFINITY, r_max = 0.0, m_min = INFINITY;
+  FixedPoint sums[2] = {0, 0};  // solid volume, Σ d
   for (std::size_t i = 0; i < p_.owned; ++i) {
-    r_min = std::min(r_min, p_.radius[i]), m_min = std::min(m_min, p_.mass[i]);
-    solid_volume_ += 4.0 / 3.0 * std::numbers::pi * std::pow(p_.radius[i], 3);
-    mean_diameter_ += 2.0 * p_.radius[i];
+    r_min = std::min(r_min, p_.radius[i]), r_max = std::max(r_max, p_.radius[i]), m_min = std::min(m_min, p_.mass[i]);
+    sums[0] += to_fixed(4.0 / 3.0 * std::numbers::pi * std::pow(p_.radius[i], 3));
+    sums[1] += to_fixed(2.0 * p_.radius[i]);
   }
-  mean_diameter_ /= static_cast<double>(p_.owned);
+  domain_->sum(sums);
+  grains_ = static_cast<std::size_t>(domain_->sum(static_cast<std::int64_t>(p_.owned)));
+  r_min = domain_->min(r_min), r_max = domain_->max(r_max), m_min = domain_->min(m_min);
+  if (grains_ == 0) throw std::invalid_argument("DEM stage: the seeded state has no grains");
+  solid_volume_ = from_fixed(sums[0]);
+  mean_diameter_ = from_fixed(sums[1]) / static_cast<double>(grains_);
+  halo_ = 2.0 * r_max + options_.skin;  // the longest neighbour cutoff
+  // Ghosts are copies, not periodic images (domain.hpp): each pair needs a unique minimum image.
+  for (double L : cell_.length)
+    if (2.0 * halo_ >= L)
+      throw std::invalid_argument("DEM stage: cell length " + std::to_string(L) + " is below twice the neighbour cutoff " +
+                                  std::to_string(halo_) + " (2 d_max + skin): use more grains");
   // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
   const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
   double k = options_.law.stiffness;
   if (options_.law.model == ContactModel::hertz)
     k = options_.law.tangent_stiffness(2.0 * r_min / std::pow(options_.law.stiffness, 2.0 / 3.0), r_eff);
   dt_ = options_.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
-  list_.build(p_, cell_);
+  redistribute();
   compute_forces();
 }
 
 double DemSystem::packing_fraction() const { return solid_volume_ / cell_.volume(); }
 
+void DemSystem::redistribute() {
+  domain_->redistribute(p_, cell_, halo_);
+  list_.build(p_, cell_);
+}
+
 void DemSystem::compute_forces() {
   sums_ = compute_contact_forces(p_, cell_, list_, options_.law);
-  stress_ = sums_.stress + kinetic_stress(p_, cell_);
+  domain_->sum(sums_.v);
+  stress_ = sums_.stress(cell_.volume());
 }
 
 void DemSystem::update_strain_rates() {
+  const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume());
   for (int a = 0; a < 3; ++a) {
     const double error = stress_(a, a) - options_.target_stress[a];
-    const double c = sums_.stiffness[a];
+    const double c = stiffness[a];
     double rate = c > 0.0 ? error / (c * options_.relaxation_time) : (error > 0.0 ? 1.0 : -1.0);
     rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
     cell_.strain_rate[a] = rate;
@@ -58,7 +88,8 @@ void DemSystem::step() {
   for (std::size_t i = 0; i < p_.owned; ++i)
     for (int a = 0; a < 3; ++a) p_.s[i][a] = PeriodicCell::wrap(p_.s[i][a] + dt_ * p_.u[i][a] / cell_.length[a]);
   for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
-  if (list_.stale(p_, cell_)) list_.build(p_, cell_);
+  if (domain_->any(list_.stale(p_, cell_))) redistribute();
+  else domain_->refresh_ghosts(p_);
   compute_forces();
   update_strain_rates();
   kick();
@@ -68,7 +99,7 @@ void DemSystem::step() {
 
 EquilibriumCheck DemSystem::check() {
   EquilibriumCheck c;
-  // Force-carrying contact network among owned grains, then iterative removal of grains with < 4 contacts.
+  // Force-carrying contact network of the owned grains (partners may be ghosts).
   const std::size_t n = p_.owned;
   std::vector<std::vector<std::uint32_t>> touching(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -78,33 +109,40 @@ EquilibriumCheck DemSystem::check() {
       const double contact = p_.radius[i] + p_.radius[j];
       if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] < contact * contact) touching[i].push_back(j);
     }
-  std::vector<int> degree(n);
-  std::vector<bool> rattler(n, false);
-  std::vector<std::uint32_t> queue;
-  for (std::size_t i = 0; i < n; ++i) {
-    degree[i] = static_cast<int>(touching[i].size());
-    if (degree[i] < 4) rattler[i] = true, queue.push_back(static_cast<std::uint32_t>(i));
+  // Rattlers: grains with < 4 contacts among non-rattlers, removed until none is left (the 4-core of the
+  // network, unique, so the order of removal — within a rank and across ranks — does not matter). A removal
+  // can make a rattler of a grain on another rank: sweep, refresh the ghosts' flags, repeat until no rank changes.
+  std::vector<std::int32_t> rattler(p_.size(), 0);
+  for (bool changed = true; changed;) {
+    bool local = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (rattler[i]) continue;
+      int degree = 0;
+      for (std::uint32_t j : touching[i]) degree += !rattler[j];
+      if (degree < 4) rattler[i] = 1, local = true;
+    }
+    domain_->forward(rattler);
+    changed = domain_->any(local);
   }
-  while (!queue.empty()) {
-    const std::uint32_t i = queue.back();
-    queue.pop_back();
-    for (std::uint32_t j : touching[i])
-      if (!rattler[j] && --degree[j] < 4) rattler[j] = true, queue.push_back(j);
-  }
-  double kinetic = 0.0;
+  FixedPoint kinetic = 0;
+  std::int64_t rattlers = 0, contacts = 0;
+  double max_force = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    kinetic += 0.5 * p_.mass[i] * (p_.u[i][0] * p_.u[i][0] + p_.u[i][1] * p_.u[i][1] + p_.u[i][2] * p_.u[i][2]);
+    kinetic += to_fixed(0.5 * p_.mass[i] * (p_.u[i][0] * p_.u[i][0] + p_.u[i][1] * p_.u[i][1] + p_.u[i][2] * p_.u[i][2]));
     if (rattler[i]) {
-      ++c.rattlers;
+      ++rattlers;
       continue;
     }
     const double f = std::sqrt(p_.force[i][0] * p_.force[i][0] + p_.force[i][1] * p_.force[i][1] +
                                p_.force[i][2] * p_.force[i][2]);
-    c.max_force = std::max(c.max_force, f / (mean_diameter_ * mean_diameter_));
-    for (std::uint32_t j : touching[i]) c.contacts += !rattler[j];
+    max_force = std::max(max_force, f / (mean_diameter_ * mean_diameter_));
+    for (std::uint32_t j : touching[i]) contacts += !rattler[j];
   }
-  c.contacts /= 2;
-  c.kinetic_per_grain = kinetic / static_cast<double>(n);
+  domain_->sum(std::span<FixedPoint>(&kinetic, 1));
+  c.rattlers = static_cast<std::size_t>(domain_->sum(rattlers));
+  c.contacts = static_cast<std::size_t>(domain_->sum(contacts)) / 2;
+  c.max_force = domain_->max(max_force);
+  c.kinetic_per_grain = from_fixed(kinetic) / static_cast<double>(grains_);
   for (int a = 0; a < 3; ++a)
     c.stress_error = std::max(c.stress_error, std::abs(stress_(a, a) / options_.target_stress[a] - 1.0));
   phi_history_.emplace_back(time_, packing_fraction());
@@ -117,7 +155,8 @@ EquilibriumCheck DemSystem::check() {
   return c;
 }
 
-std::vector<ContactRecord> DemSystem::contacts() const {
+std::vector<ContactRecord> DemSystem::contacts() {
+  domain_->refresh_ghosts(p_);
   std::vector<ContactRecord> out;
   for (std::size_t i = 0; i < p_.owned; ++i)
     for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {

@@ -9,19 +9,24 @@
 /// affine stiffness along a (ContactSums::stiffness). Dividing by C makes the stress error relax in about τ_c
 /// whatever the contact stiffness κ — no per-run tuning; the cap sets the compression speed while the grains
 /// are not yet jammed (C ≈ 0).
-/// This is the engine's serial core; the MPI decomposition (issue #3) distributes the same steps.
+/// Parallel: the system runs on a Domain (domain.hpp). The seeded state is given on the first rank (the others
+/// pass an empty one) and scattered by the domain; every step refreshes the ghosts, and every global quantity
+/// is an exact reduction, so every rank takes the same decisions and the trajectory of each grain is the same
+/// bits for any number of ranks. All public calls are collective.
 #pragma once
 
 #include <Eigen/Dense>
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "dem/contact_forces.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/dem_particles.hpp"
+#include "dem/domain.hpp"
 #include "dem/neighbour_list.hpp"
 #include "hard_sphere_state.hpp"
 
@@ -66,7 +71,10 @@ struct EquilibriumCheck {
 
 class DemSystem {
  public:
+  /// One process, no decomposition.
   DemSystem(const HardSphereState& seed, DemOptions options);
+  /// On `domain` (kept by reference): `seed` is the whole state on the first rank, empty on the others.
+  DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain);
 
   /// One velocity-Verlet step of grains and cell.
   void step();
@@ -76,8 +84,11 @@ class DemSystem {
   /// Steps until check() passes (tested every 0.5 τ) or max_steps; returns the last check.
   EquilibriumCheck run_to_equilibrium(std::uint64_t max_steps);
 
-  /// Every touching pair once, in (a, b) gid order, with its normal force.
-  std::vector<ContactRecord> contacts() const;
+  /// Every touching pair whose lower-gid grain this rank owns, once, in (a, b) gid order, with its normal force
+  /// (over all ranks: every touching pair exactly once). Collective: refreshes the ghosts' velocities first (a
+  /// step ends with the owned grains' second half-kick, after the ghosts were copied).
+  std::vector<ContactRecord> contacts();
+  std::size_t grains() const { return grains_; }  ///< over all ranks
   double packing_fraction() const;
   Eigen::Matrix3d stress() const { return stress_; }
   double time() const { return time_; }
@@ -86,18 +97,24 @@ class DemSystem {
   const PeriodicCell& cell() const { return cell_; }
   const DemParticles& particles() const { return p_; }
   const NeighbourList& neighbours() const { return list_; }
+  Domain& domain() { return *domain_; }
 
  private:
   void compute_forces();
   void update_strain_rates();
+  void redistribute();
+  void start(const HardSphereState& seed);
 
+  std::unique_ptr<Domain> own_domain_;  ///< the SerialDomain of the one-process constructor
+  Domain* domain_;
   DemOptions options_;
   PeriodicCell cell_;
   DemParticles p_;
   NeighbourList list_;
-  ContactSums sums_;
+  GrainSums sums_;
   Eigen::Matrix3d stress_ = Eigen::Matrix3d::Zero();
-  double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0;
+  double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0, halo_ = 0.0;
+  std::size_t grains_ = 0;
   std::uint64_t steps_ = 0;
   std::deque<std::pair<double, double>> phi_history_;  ///< (time, Φ) at each check
 };

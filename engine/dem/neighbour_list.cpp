@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <string>
 
 namespace phistar::engine::dem {
 
@@ -27,6 +29,12 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell) {
     grids.emplace(sp, std::move(g));
     max_radius_ = std::max(max_radius_, r);
   }
+  // Ghosts are copies, not images (domain.hpp): every listed pair must have a unique minimum image.
+  for (int k = 0; k < 3; ++k)
+    if (2.0 * (2.0 * max_radius_ + skin_) >= cell.length[k])
+      throw std::invalid_argument("neighbour list: cell length " + std::to_string(cell.length[k]) +
+                                  " is below twice the longest cutoff " + std::to_string(2.0 * max_radius_ + skin_) +
+                                  ": use more grains");
   auto bin_of = [](const Grid& g, const Vec3& s, int k) { return std::min(g.nb[k] - 1, static_cast<int>(s[k] * g.nb[k])); };
   for (std::size_t j = 0; j < n; ++j) {
     Grid& g = grids.at(p.species[j]);

@@ -77,14 +77,15 @@ TEST(ContactForces, NewtonsThirdLaw) {
   for (double& L : cell.length) L *= 0.99;  // compress: every near pair now overlaps
   NeighbourList list(0.3);
   list.build(p, cell);
-  const ContactSums sums = compute_contact_forces(p, cell, list, ContactLaw{ContactModel::linear, 1e4, 1.0});
+  const GrainSums sums = compute_contact_forces(p, cell, list, ContactLaw{ContactModel::linear, 1e4, 1.0});
   EXPECT_GT(sums.contacts, p.owned);
+  const Eigen::Matrix3d stress = sums.stress(cell.volume());
   Vec3 total{0, 0, 0};
   double scale = 0.0;
   for (const Vec3& f : p.force)
     for (int a = 0; a < 3; ++a) total[a] += f[a], scale += std::abs(f[a]);
   for (double t : total) EXPECT_LT(std::abs(t), 1e-12 * scale);
-  EXPECT_NEAR(sums.stress(0, 1), sums.stress(1, 0), 1e-12 * sums.stress.trace());  // symmetric
+  EXPECT_NEAR(stress(0, 1), stress(1, 0), 1e-12 * stress.trace());  // symmetric
 }
 
 TEST(ContactForces, FccCrystalUnderPressure) {
@@ -98,14 +99,15 @@ TEST(ContactForces, FccCrystalUnderPressure) {
   NeighbourList list(0.2);
   list.build(p, cell);
   for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
-    const ContactSums sums = compute_contact_forces(p, cell, list, law);
+    const GrainSums sums = compute_contact_forces(p, cell, list, law);
     EXPECT_EQ(sums.contacts, 12 * p.owned);
+    const Eigen::Matrix3d stress = sums.stress(cell.volume());
     const double f = law.model == ContactModel::linear ? 1e4 * h : 1e5 / 3.0 * std::pow(h, 1.5);
     const double pressure = 2.0 * std::numbers::sqrt2 * f / ((1.0 - h) * (1.0 - h));
     for (int a = 0; a < 3; ++a) {
-      EXPECT_NEAR(sums.stress(a, a) / pressure, 1.0, 1e-9);
+      EXPECT_NEAR(stress(a, a) / pressure, 1.0, 1e-9);
       for (int b = 0; b < 3; ++b)
-        if (a != b) EXPECT_LT(std::abs(sums.stress(a, b)), 1e-9 * pressure);
+        if (a != b) EXPECT_LT(std::abs(stress(a, b)), 1e-9 * pressure);
     }
     double worst = 0.0;
     for (std::size_t i = 0; i < p.owned; ++i)

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#include "gather.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace phistar::decomposition {
+
+namespace {
+template <typename T>
+std::vector<std::byte> as_bytes(const std::vector<T>& v) {
+  std::vector<std::byte> out(v.size() * sizeof(T));
+  if (!v.empty()) std::memcpy(out.data(), v.data(), out.size());
+  return out;
+}
+template <typename T>
+std::vector<T> from_bytes(const std::vector<std::byte>& b) {
+  std::vector<T> out(b.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), b.data(), b.size());
+  return out;
+}
+}  // namespace
+
+engine::HardSphereState gather_state(const Communicator& comm, const engine::dem::DemSystem& dem) {
+  const auto& p = dem.particles();
+  std::vector<engine::dem::GrainRecord> mine(p.owned);
+  for (std::size_t i = 0; i < p.owned; ++i) mine[i] = p.record(i);
+  auto all = from_bytes<engine::dem::GrainRecord>(comm.gather(as_bytes(mine)));
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.gid < b.gid; });
+  engine::HardSphereState st;
+  const auto& L = dem.cell().length;
+  st.box = L[0];
+  for (const auto& g : all) {
+    st.position.push_back({g.s[0] * L[0], g.s[1] * L[1], g.s[2] * L[2]});
+    st.velocity.push_back(g.u);
+    st.diameter.push_back(2.0 * g.radius);
+    st.species.push_back(g.species);
+    st.id.push_back(g.gid);
+  }
+  return st;
+}
+
+std::vector<engine::dem::ContactRecord> gather_contacts(const Communicator& comm, engine::dem::DemSystem& dem) {
+  auto all = from_bytes<engine::dem::ContactRecord>(comm.gather(as_bytes(dem.contacts())));
+  std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  return all;
+}
+
+}  // namespace phistar::decomposition

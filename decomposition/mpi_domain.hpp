@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+/// The DEM stage's Domain on MPI: grains owned by position (a Partition), ghosts exchanged as byte records.
+/// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
+/// whose region is within the halo); refresh_ghosts() replays the plan with fresh positions and velocities.
+/// Cost per refresh: one MPI_Alltoallv of 48 bytes per ghost; per redistribute: two MPI_Alltoall(v) rounds
+/// plus a pass over the owned grains.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "communicator.hpp"
+#include "dem/domain.hpp"
+#include "partition.hpp"
+
+namespace phistar::decomposition {
+
+class MpiDomain final : public engine::dem::Domain {
+ public:
+  MpiDomain(Communicator comm, std::shared_ptr<const Partition> partition);
+
+  void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double halo) override;
+  void refresh_ghosts(engine::dem::DemParticles& p) override;
+  void forward(std::vector<std::int32_t>& values) override;
+  void sum(std::span<engine::dem::FixedPoint> values) override { comm_.sum(values); }
+  std::int64_t sum(std::int64_t value) override { return comm_.sum(value); }
+  double max(double value) override { return comm_.max(value); }
+  double min(double value) override { return comm_.min(value); }
+  bool any(bool value) override { return comm_.any(value); }
+  void broadcast(std::span<double> values) override { comm_.broadcast(values, 0); }
+  int rank() const override { return comm_.rank(); }
+  int ranks() const override { return comm_.size(); }
+
+  const Communicator& communicator() const { return comm_; }
+  const Partition& partition() const { return *partition_; }
+  std::size_t ghosts_sent() const { return send_index_.size(); }
+
+ private:
+  template <typename Record, typename Pack, typename Unpack>
+  void replay(Pack pack, Unpack unpack);
+
+  Communicator comm_;
+  std::shared_ptr<const Partition> partition_;
+  std::vector<std::uint32_t> send_index_;   ///< owned grains to copy, grouped by destination rank
+  std::vector<std::size_t> send_offset_;    ///< per rank, into send_index_ (size + 1)
+  std::vector<std::size_t> recv_offset_;    ///< per rank, ghosts received (size + 1)
+  std::size_t first_ghost_ = 0;
+};
+
+}  // namespace phistar::decomposition

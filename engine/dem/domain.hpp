@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+/// What the DEM stage needs from a spatial decomposition, as an interface the engine owns (so the engine stays
+/// free of MPI and decomposition/ depends on the engine, never the reverse). Every call is collective: all ranks
+/// of the decomposition make the same calls in the same order.
+///
+/// Ghosts are plain copies of remote grains (same reduced position, velocity, radius, mass, gid, species): the
+/// cell is periodic in reduced coordinates and relative vectors use the minimum image, so a copy serves every
+/// periodic image and a grain is never its own ghost. This needs the neighbour cutoff below half of each cell
+/// length (checked by the neighbour list). The single-process SerialDomain therefore has no ghosts at all.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "dem/dem_particles.hpp"
+#include "dem/exact_sum.hpp"
+#include "dem/periodic_cell.hpp"
+
+namespace phistar::engine::dem {
+
+class Domain {
+ public:
+  virtual ~Domain() = default;
+
+  /// Drops the ghosts, moves every owned grain to the rank that owns its position (this is also how the seeded
+  /// state, all on the first rank, is scattered), then copies to each rank every remote grain within `halo`
+  /// (real units, per axis) of its region, appended after the owned grains.
+  virtual void redistribute(DemParticles& p, const PeriodicCell& cell, double halo) = 0;
+  /// Copies the owners' current positions and velocities into the ghosts made by the last redistribute().
+  virtual void refresh_ghosts(DemParticles& p) = 0;
+  /// Copies one value per owned grain into the ghost slots (values.size() == p.size()).
+  virtual void forward(std::vector<std::int32_t>& values) = 0;
+
+  /// Global reductions, identical on every rank.
+  virtual void sum(std::span<FixedPoint> values) = 0;
+  virtual std::int64_t sum(std::int64_t value) = 0;
+  virtual double max(double value) = 0;
+  virtual double min(double value) = 0;
+  virtual bool any(bool value) = 0;
+  /// Copies the first rank's values to every rank.
+  virtual void broadcast(std::span<double> values) = 0;
+
+  virtual int rank() const = 0;
+  virtual int ranks() const = 0;
+};
+
+/// One process owning the whole cell: no ghosts, reductions are identities.
+class SerialDomain final : public Domain {
+ public:
+  void redistribute(DemParticles& p, const PeriodicCell&, double) override { p.truncate_to_owned(); }
+  void refresh_ghosts(DemParticles&) override {}
+  void forward(std::vector<std::int32_t>&) override {}
+  void sum(std::span<FixedPoint>) override {}
+  std::int64_t sum(std::int64_t value) override { return value; }
+  double max(double value) override { return value; }
+  double min(double value) override { return value; }
+  bool any(bool value) override { return value; }
+  void broadcast(std::span<double>) override {}
+  int rank() const override { return 0; }
+  int ranks() const override { return 1; }
+};
+
+}  // namespace phistar::engine::dem
