@@ -15,9 +15,16 @@ phistar_serial_test(test_dem_system SOURCES unit/test_dem_system.cpp LIBS ${ENGI
 phistar_serial_test(test_job SOURCES unit/test_job.cpp LIBS phistar_io)
 phistar_serial_test(test_h5md SOURCES unit/test_h5md.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
 
-phistar_mpi_test(test_mpi_communicator RANKS 2 SOURCES mpi/test_communicator.cpp
+phistar_mpi_test(test_mpi_communicator RANKS 2 SOURCES mpi/test_communicator.cpp mpi/mpi_main.cpp
                  LIBS phistar_decomposition phistar_io)
+phistar_mpi_test(test_mpi_dem_decomposition RANKS 2 SOURCES mpi/test_dem_decomposition.cpp mpi/mpi_main.cpp
+                 LIBS phistar_decomposition)
 
 add_test(NAME cli_seed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:phistar>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_seed PROPERTIES LABELS "integration" TIMEOUT 300)
+
+add_test(NAME cli_mpi_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_ranks_test.sh $<TARGET_FILE:phistar>
+         ${MPIEXEC_EXECUTABLE})
+set_tests_properties(cli_mpi_ranks PROPERTIES LABELS "integration;mpi" TIMEOUT 600 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

@@ -49,14 +49,3 @@ TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
   EXPECT_EQ(comm.sum(mismatches), 0);
   EXPECT_EQ(comm.sum(static_cast<std::int64_t>(state.size())), 2 * 300);
 }
-
-int main(int argc, char** argv) {
-  decomposition::MpiSession mpi(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  // Print from rank 0 only, so the two ranks' reports do not interleave.
-  if (decomposition::Communicator::world().rank() != 0) {
-    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
-    delete listeners.Release(listeners.default_result_printer());
-  }
-  return RUN_ALL_TESTS();
-}

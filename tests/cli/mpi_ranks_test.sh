@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Decomposition-independent results end to end: the same job under `mpirun -np K` for K = 1…4 (rank grid) and
+# K = 3 (METIS blocks) writes bitwise the same final positions, velocities, cell, contact network and Φ (h5diff
+# without tolerance compares values exactly; datasets are in global-id order). The run is cut at 15 τ, before
+# equilibrium (exit 3), so that the check stays short.
+set -u
+phistar=$1
+mpiexec=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+
+write_job() {  # $1 file, $2 partition
+  cat > "$1" <<JOB
+[job]
+seed = 11
+[system]
+n = 500
+large_fraction = 0.5
+size_ratio = 3.0
+[placement]
+phi = 0.05
+[agitation]
+phi = 0.62
+growth_rate = 0.05
+[dem]
+stiffness = 1e4
+max_time = 15
+progress_interval = 5
+partition = "$2"
+JOB
+}
+write_job "$work/grid.toml" grid
+write_job "$work/metis.toml" metis
+
+run() {  # $1 ranks, $2 job, $3 outdir
+  "$mpiexec" -n "$1" --oversubscribe "$phistar" run "$2" -o "$3" > "$3.log" 2>&1
+  echo $?
+}
+rc=$(run 1 "$work/grid.toml" "$work/r1")
+check "1 rank runs to the cap (exit 3)" "[ $rc -eq 3 ]"
+datasets="/particles/all/position /particles/all/velocity /particles/all/box/edges /contacts/pairs /contacts/normal_force /observables/packing_fraction"
+for case in "2 grid" "3 grid" "4 grid" "3 metis"; do
+  set -- $case
+  rc=$(run "$1" "$work/$2.toml" "$work/r$1$2")
+  check "$1 ranks ($2) run to the cap (exit 3)" "[ $rc -eq 3 ]"
+  check "$1 ranks ($2) log names the partition" "grep -q '$( [ "$2" = metis ] && echo METIS || echo 'rank grid' )' '$work/r$1$2.log'"
+  for d in $datasets; do
+    check "$1 ranks ($2): $d bitwise equal to 1 rank" \
+      "h5diff '$work/r1/sample-0000/final.h5' '$work/r$1$2/sample-0000/final.h5' $d $d > /dev/null"
+  done
+  check "$1 ranks ($2): result.json records the rank count" "grep -q '\"ranks\": $1' '$work/r$1$2/sample-0000/result.json'"
+done
+exit $fail

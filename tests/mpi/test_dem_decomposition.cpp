@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: MIT
+// The DEM stage on exactly 2 ranks, against the same computation on one process:
+//  - halo completeness: every pair within the neighbour cutoff is listed, once from each side, on 2 ranks (rank
+//    grid cut along x, along y, METIS blocks) and on 1 rank (periodic images through the minimum image);
+//  - migration: after many steps of moving grains every global id is owned exactly once;
+//  - the same forces and global sums, bitwise, for the same configuration;
+//  - the same trajectory, bitwise (positions, velocities, cell), over steps that migrate grains.
+// Checks are reduced over ranks so that rank 0's report covers both.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "communicator.hpp"
+#include "dem/contact_forces.hpp"
+#include "dem/dem_system.hpp"
+#include "dem/neighbour_list.hpp"
+#include "gather.hpp"
+#include "ls/seeding.hpp"
+#include "metis_partition.hpp"
+#include "mpi_domain.hpp"
+#include "partition.hpp"
+
+using namespace phistar;
+using namespace phistar::engine;
+using namespace phistar::engine::dem;
+using decomposition::Communicator;
+
+namespace {
+/// A dense 1:3 binary state (N = 700, Φ = 0.62), the same on every rank (the seeding stage is deterministic).
+const HardSphereState& dense_binary() {
+  static const HardSphereState state = [] {
+    SeedSpec spec;
+    spec.composition = binary_composition(700, 3.0, 0.5);
+    spec.phi0 = 0.05, spec.phi1 = 0.62, spec.growth_rate = 0.05;
+    return run_seeding(spec).state;
+  }();
+  return state;
+}
+
+struct Layout {
+  const char* name;
+  std::shared_ptr<const decomposition::Partition> partition;
+};
+
+std::vector<Layout> two_rank_layouts() {
+  const auto& s = dense_binary();
+  const auto blocks = decomposition::block_grid({s.box, s.box, s.box}, 3.3);
+  return {{"grid 2x1x1", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1})},
+          {"grid 1x2x1", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 2, 1})},
+          {"metis", std::make_shared<decomposition::BlockPartition>(
+                        decomposition::metis_partition(blocks, decomposition::block_work(s, blocks), 2))}};
+}
+
+/// The seeded state as the DEM stage receives it: everything on rank 0 of `comm`, nothing elsewhere.
+HardSphereState on_first_rank(const Communicator& comm) { return comm.rank() == 0 ? dense_binary() : HardSphereState{}; }
+
+std::int64_t differ(const void* a, const void* b, std::size_t bytes) { return std::memcmp(a, b, bytes) != 0; }
+}  // namespace
+
+TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
+  const auto world = Communicator::world();
+  const double skin = 0.3;
+  auto layouts = two_rank_layouts();
+  layouts.push_back({"one rank", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1})});
+  for (const auto& layout : layouts) {
+    const bool single = layout.partition->ranks() == 1;
+    const Communicator comm = single ? Communicator::self() : world;
+    PeriodicCell cell;
+    DemParticles p = particles_from(on_first_rank(comm), cell);
+    cell.length = {dense_binary().box, dense_binary().box, dense_binary().box};
+    decomposition::MpiDomain domain(comm, layout.partition);
+    domain.redistribute(p, cell, 3.0 + skin);
+    NeighbourList list(skin);
+    list.build(p, cell);
+
+    // Brute force over the whole state, which every rank has here.
+    PeriodicCell whole_cell;
+    const DemParticles all = particles_from(dense_binary(), whole_cell);
+    std::int64_t wrong_lists = 0, wrong_owner = 0, listed = 0, expected = 0;
+    std::set<std::int64_t> ghost_gids;
+    for (std::size_t g = p.owned; g < p.size(); ++g) ghost_gids.insert(p.gid[g]);
+    const std::int64_t duplicate_ghosts = static_cast<std::int64_t>(p.size() - p.owned - ghost_gids.size());
+    std::int64_t ghost_also_owned = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      ghost_also_owned += ghost_gids.count(p.gid[i]);
+      wrong_owner += layout.partition->owner(p.s[i]) != comm.rank();
+      std::vector<std::int64_t> brute, mine;
+      for (std::size_t j = 0; j < all.size(); ++j) {
+        if (all.gid[j] == p.gid[i]) continue;
+        const Vec3 r = cell.separation(p.s[i], all.s[j]);
+        const double cut = p.radius[i] + all.radius[j] + skin;
+        if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < cut * cut) brute.push_back(all.gid[j]);
+      }
+      for (std::size_t k = list.begin(i); k < list.end(i); ++k) mine.push_back(p.gid[list.partner(k)]);
+      std::sort(brute.begin(), brute.end());
+      wrong_lists += mine != brute;  // the list is already in gid order
+      listed += static_cast<std::int64_t>(mine.size()), expected += static_cast<std::int64_t>(brute.size());
+    }
+    SCOPED_TRACE(layout.name);
+    EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), (single ? 2 : 1) * static_cast<std::int64_t>(all.size()));
+    EXPECT_EQ(world.sum(wrong_owner), 0);
+    EXPECT_EQ(world.sum(wrong_lists), 0);
+    EXPECT_EQ(world.sum(duplicate_ghosts), 0);
+    EXPECT_EQ(world.sum(ghost_also_owned), 0);
+    EXPECT_EQ(world.sum(listed), world.sum(expected));
+    if (!single) EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
+  }
+}
+
+TEST(Decomposition, ForcesAndSumsAreBitwiseTheSameOnOneAndTwoRanks) {
+  const auto world = Communicator::world();
+  const ContactLaw law{ContactModel::linear, 1e4, 1.0};
+  // Reference: the whole configuration in one process, compressed 1 % (every near pair overlaps) and moving.
+  PeriodicCell ref_cell;
+  DemParticles ref = particles_from(dense_binary(), ref_cell);
+  for (double& L : ref_cell.length) L *= 0.99;
+  ref_cell.strain_rate = {-1e-3, 2e-3, 0.0};
+  NeighbourList ref_list(0.3);
+  ref_list.build(ref, ref_cell);
+  const GrainSums ref_sums = compute_contact_forces(ref, ref_cell, ref_list, law);
+  std::map<std::int64_t, Vec3> ref_force;
+  for (std::size_t i = 0; i < ref.owned; ++i) ref_force[ref.gid[i]] = ref.force[i];
+
+  for (const auto& layout : two_rank_layouts()) {
+    PeriodicCell cell = ref_cell;
+    DemParticles p = particles_from(on_first_rank(world), cell);
+    cell = ref_cell;
+    decomposition::MpiDomain domain(world, layout.partition);
+    domain.redistribute(p, cell, 3.3);
+    NeighbourList list(0.3);
+    list.build(p, cell);
+    GrainSums sums = compute_contact_forces(p, cell, list, law);
+    domain.sum(sums.v);
+    std::int64_t different = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) different += differ(&p.force[i], &ref_force.at(p.gid[i]), sizeof(Vec3));
+    SCOPED_TRACE(layout.name);
+    EXPECT_EQ(world.sum(different), 0) << "grains whose force differs from the one-process force";
+    EXPECT_EQ(world.sum(differ(sums.v.data(), ref_sums.v.data(), sizeof(sums.v))), 0) << "global sums differ";
+    EXPECT_EQ(world.sum(static_cast<std::int64_t>(sums.contacts)), static_cast<std::int64_t>(ref_sums.contacts));
+  }
+}
+
+TEST(Decomposition, TrajectoryIsBitwiseTheSameOnOneAndTwoRanksAndEveryGrainOwnedOnce) {
+  const auto world = Communicator::world();
+  DemOptions options;
+  options.initial_velocity_scale = 0.5;  // thermal motion: grains cross rank boundaries
+  options.max_strain_rate = 0.05;        // and the cell shrinks fast
+  const int steps = 3000;
+  DemSystem reference(dense_binary(), options);  // one process
+  for (int k = 0; k < steps; ++k) reference.step();
+  const EquilibriumCheck ref_check = reference.check();
+  const auto& r = reference.particles();
+  std::map<std::int64_t, std::size_t> ref_index;
+  for (std::size_t i = 0; i < r.owned; ++i) ref_index[r.gid[i]] = i;
+
+  for (const auto& layout : two_rank_layouts()) {
+    decomposition::MpiDomain domain(world, layout.partition);
+    DemSystem dem(on_first_rank(world), options, domain);
+    for (int k = 0; k < steps; ++k) dem.step();
+    const EquilibriumCheck c = dem.check();
+    const auto& p = dem.particles();
+    SCOPED_TRACE(layout.name);
+    std::int64_t different = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      const std::size_t j = ref_index.at(p.gid[i]);
+      different += differ(&p.s[i], &r.s[j], sizeof(Vec3)) + differ(&p.u[i], &r.u[j], sizeof(Vec3)) +
+                   differ(&p.force[i], &r.force[j], sizeof(Vec3));
+    }
+    EXPECT_EQ(world.sum(different), 0) << "grain states that differ from the one-process run";
+    EXPECT_EQ(differ(dem.cell().length.data(), reference.cell().length.data(), sizeof(Vec3)), 0);
+    EXPECT_EQ(c.rattlers, ref_check.rattlers);
+    EXPECT_EQ(c.contacts, ref_check.contacts);
+    EXPECT_EQ(differ(&c.max_force, &ref_check.max_force, sizeof(double)), 0);
+    EXPECT_EQ(differ(&c.kinetic_per_grain, &ref_check.kinetic_per_grain, sizeof(double)), 0);
+    EXPECT_GT(dem.neighbours().builds(), 3u) << "no migration was exercised";
+    EXPECT_LT(reference.packing_fraction(), 0.66) << "the cell did not shrink";
+    // Every global id owned exactly once.
+    const HardSphereState all = decomposition::gather_state(world, dem);
+    if (world.rank() == 0) {
+      ASSERT_EQ(all.size(), r.owned);
+      for (std::size_t i = 0; i < all.size(); ++i) ASSERT_EQ(all.id[i], static_cast<std::int64_t>(i));
+    }
+    EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), static_cast<std::int64_t>(r.owned));
+  }
+}
