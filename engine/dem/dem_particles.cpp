@@ -13,7 +13,11 @@ void DemParticles::resize(std::size_t n) {
 }
 
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell) {
-  cell.length = {state.box, state.box, state.box};
+  return particles_from(state, Vec3{state.box, state.box, state.box}, cell);
+}
+
+DemParticles particles_from(const HardSphereState& state, const Vec3& lengths, PeriodicCell& cell) {
+  cell.length = lengths;
   cell.strain_rate = {0.0, 0.0, 0.0};
   DemParticles p;
   const std::size_t n = state.size();
@@ -22,7 +26,7 @@ DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell) {
   p.force.assign(n, Vec3{0, 0, 0});
   p.radius.resize(n), p.mass = masses, p.gid = state.id, p.species = state.species;
   for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) p.s[i][k] = PeriodicCell::wrap(state.position[i][k] / state.box);
+    for (int k = 0; k < 3; ++k) p.s[i][k] = PeriodicCell::wrap(state.position[i][k] / lengths[k]);
     p.radius[i] = 0.5 * state.diameter[i];
   }
   p.owned = n;

@@ -56,5 +56,7 @@ struct DemParticles {
 
 /// Owned grains and cubic cell from a seeded hard-sphere state (units of PROTOCOL.md §3, masses ∝ d³).
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell);
+/// The same in an orthorhombic cell of the given lengths (positions in [0, L_a) along each axis; state.box unused).
+DemParticles particles_from(const HardSphereState& state, const Vec3& lengths, PeriodicCell& cell);
 
 }  // namespace phistar::engine::dem

@@ -11,16 +11,21 @@ namespace phistar::engine::dem {
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
     : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin) {
-  start(seed);
+  start(seed, nullptr);
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain)
     : domain_(&domain), options_(options), list_(options.skin) {
-  start(seed);
+  start(seed, nullptr);
 }
 
-void DemSystem::start(const HardSphereState& seed) {
-  p_ = particles_from(seed, cell_);
+DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain, const Vec3& lengths)
+    : domain_(&domain), options_(options), list_(options.skin) {
+  start(seed, &lengths);
+}
+
+void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
+  p_ = lengths ? particles_from(seed, *lengths, cell_) : particles_from(seed, cell_);
   domain_->broadcast(cell_.length);
   for (auto& u : p_.u)
     for (double& c : u) c *= options_.initial_velocity_scale;
@@ -73,7 +78,7 @@ void DemSystem::update_strain_rates() {
     const double c = stiffness[a];
     double rate = c > 0.0 ? error / (c * options_.relaxation_time) : (error > 0.0 ? 1.0 : -1.0);
     rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
-    cell_.strain_rate[a] = rate;
+    cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rate;
   }
 }
 

@@ -75,6 +75,8 @@ class DemSystem {
   DemSystem(const HardSphereState& seed, DemOptions options);
   /// On `domain` (kept by reference): `seed` is the whole state on the first rank, empty on the others.
   DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain);
+  /// The same in an orthorhombic cell of these lengths (seed positions in [0, L_a); seed.box unused).
+  DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain, const Vec3& lengths);
 
   /// One velocity-Verlet step of grains and cell.
   void step();
@@ -98,12 +100,14 @@ class DemSystem {
   const DemParticles& particles() const { return p_; }
   const NeighbourList& neighbours() const { return list_; }
   Domain& domain() { return *domain_; }
+  /// Holds the cell still (strain rates 0) from the next step on, or hands it back to the controller.
+  void fix_cell(bool fixed) { cell_fixed_ = fixed; }
 
  private:
   void compute_forces();
   void update_strain_rates();
   void redistribute();
-  void start(const HardSphereState& seed);
+  void start(const HardSphereState& seed, const Vec3* lengths);
 
   std::unique_ptr<Domain> own_domain_;  ///< the SerialDomain of the one-process constructor
   Domain* domain_;
@@ -115,6 +119,7 @@ class DemSystem {
   Eigen::Matrix3d stress_ = Eigen::Matrix3d::Zero();
   double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0, halo_ = 0.0;
   std::size_t grains_ = 0;
+  bool cell_fixed_ = false;
   std::uint64_t steps_ = 0;
   std::deque<std::pair<double, double>> phi_history_;  ///< (time, Φ) at each check
 };
