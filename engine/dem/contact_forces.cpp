@@ -7,63 +7,92 @@
 namespace phistar::engine::dem {
 
 namespace {
-/// The pair loop, specialised on the contact model and the tensile clip so that the inner loop has no branch
-/// on the law (the same arithmetic as ContactLaw::force, in the same order).
+/// Force of pair q (a, b) as f·n with n from a to b (0 and false when apart), and a's terms of the global
+/// sums added to `share`. Specialised on the contact model and the tensile clip so that the inner loop has no
+/// branch on the law; the arithmetic is symmetric in a and b, so the pair gives the same bits from either side.
 template <ContactModel Model, bool Tensile>
-GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law) {
+[[gnu::always_inline]] inline bool pair(const DemParticles& p, const Vec3& L, const Vec3& rate, double E, double zeta, std::uint32_t a,
+                 std::uint32_t b, Vec3& fn, double* share) {
+  const double lx = PeriodicCell::image(p.s[b][0] - p.s[a][0]) * L[0];
+  const double ly = PeriodicCell::image(p.s[b][1] - p.s[a][1]) * L[1];
+  const double lz = PeriodicCell::image(p.s[b][2] - p.s[a][2]) * L[2];
+  const double dist2 = lx * lx + ly * ly + lz * lz;
+  const double ra = p.radius[a], rb = p.radius[b];
+  const double contact = ra + rb;
+  if (dist2 >= contact * contact) {
+    fn = {0.0, 0.0, 0.0};
+    return false;
+  }
+  const double dist = std::sqrt(dist2);
+  const double h = contact - dist;
+  const double inv = 1.0 / dist;
+  const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
+  const Vec3& ua = p.u[a];
+  const Vec3& ub = p.u[b];
+  double closing = 0.0;  // −(v_b − v_a)·n with v = u + ε̇ ∘ r
+  closing -= (ub[0] - ua[0] + rate[0] * lx) * nx;
+  closing -= (ub[1] - ua[1] + rate[1] * ly) * ny;
+  closing -= (ub[2] - ua[2] + rate[2] * lz) * nz;
+  const double ma = p.mass[a], mb = p.mass[b];
+  const double m_eff = ma * mb / (ma + mb);
+  double elastic, kn;
+  if constexpr (Model == ContactModel::linear) {
+    elastic = E * h, kn = E;
+  } else {
+    const double root = std::sqrt(ra * rb / contact * h);
+    elastic = (2.0 / 3.0) * E * root * h, kn = E * root;
+  }
+  double f = elastic + zeta * 2.0 * std::sqrt(m_eff * kn) * closing;
+  if constexpr (!Tensile) f = f > 0.0 ? f : 0.0;
+  fn = {f * nx, f * ny, f * nz};
+  if (share) {
+    const double fl = f * dist;
+    share[0] += fl * nx * nx, share[1] += fl * ny * ny, share[2] += fl * nz * nz;
+    share[3] += fl * nx * ny, share[4] += fl * nx * nz, share[5] += fl * ny * nz;
+    share[6] += kn * lx * lx * nx * nx, share[7] += kn * ly * ly * ny * ny, share[8] += kn * lz * lz * nz * nz;
+  }
+  return true;
+}
+
+template <ContactModel Model, bool Tensile>
+GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
+                 std::vector<Vec3>& pair_force) {
   GrainSums sums;
   auto& v = sums.v;
   const Vec3 L = cell.length, rate = cell.strain_rate;
-  const double E = law.stiffness;
+  const double E = law.stiffness, zeta = law.damping_ratio;
+  const std::size_t n_pairs = list.pair_count();
+  pair_force.resize(n_pairs);
+  std::size_t touching = 0;
+  // Pass 1: each pair once. Pairs of owned a: a's share of the sums, rounded once per grain.
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    double share[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    for (std::size_t q = list.pair_begin(i); q < list.pair_begin(i + 1); ++q)
+      touching += pair<Model, Tensile>(p, L, rate, E, zeta, i, list.pair_b(q), pair_force[q], share) *
+                  (1 + (list.pair_b(q) < p.owned));
+    const double m = p.mass[i];
+    const Vec3& u = p.u[i];
+    const double terms[GrainSums::kSize] = {share[0], share[1], share[2], share[3], share[4], share[5],
+                                            share[6], share[7], share[8],
+                                            m * u[0] * u[0], m * u[1] * u[1], m * u[2] * u[2],
+                                            m * u[0] * u[1], m * u[0] * u[2], m * u[1] * u[2]};
+    for (int c = 0; c < GrainSums::kSize; ++c) v[c] += to_fixed(terms[c]);
+  }
+  for (std::size_t q = list.pair_begin(p.owned); q < n_pairs; ++q)  // ghost a: a's owner counts the sums
+    touching += pair<Model, Tensile>(p, L, rate, E, zeta, list.pair_a(q), list.pair_b(q), pair_force[q], nullptr);
+  sums.contacts = touching;
+  // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b; apart pairs add 0, and
+  // the list is the same on every decomposition, so the sequence of additions is too). No branch: the side
+  // is a factor ±1, an exact multiplication.
   for (std::size_t i = 0; i < p.owned; ++i) {
     double fx = 0.0, fy = 0.0, fz = 0.0;
-    // f n ⊗ l = f |l| n ⊗ n is symmetric: six components.
-    double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, cx = 0, cy = 0, cz = 0;
-    const Vec3 si = p.s[i], ui = p.u[i];
-    const double ri = p.radius[i], mi = p.mass[i];
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
-      const std::uint32_t j = list.partner(k);
-      const double lx = PeriodicCell::image(p.s[j][0] - si[0]) * L[0];
-      const double ly = PeriodicCell::image(p.s[j][1] - si[1]) * L[1];
-      const double lz = PeriodicCell::image(p.s[j][2] - si[2]) * L[2];
-      const double dist2 = lx * lx + ly * ly + lz * lz;
-      const double rj = p.radius[j];
-      const double contact = ri + rj;
-      if (dist2 >= contact * contact) continue;
-      const double dist = std::sqrt(dist2);
-      const double h = contact - dist;
-      const double inv = 1.0 / dist;
-      const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
-      const Vec3& uj = p.u[j];
-      double closing = 0.0;  // −(v_j − v_i)·n with v = u + ε̇ ∘ r
-      closing -= (uj[0] - ui[0] + rate[0] * lx) * nx;
-      closing -= (uj[1] - ui[1] + rate[1] * ly) * ny;
-      closing -= (uj[2] - ui[2] + rate[2] * lz) * nz;
-      const double mj = p.mass[j];
-      const double m_eff = mi * mj / (mi + mj);
-      const double r_eff = ri * rj / contact;
-      double elastic, kn;
-      if constexpr (Model == ContactModel::linear) {
-        elastic = E * h, kn = E;
-      } else {
-        const double root = std::sqrt(r_eff * h);
-        elastic = (2.0 / 3.0) * E * root * h, kn = E * root;
-      }
-      double f = elastic + law.damping_ratio * 2.0 * std::sqrt(m_eff * kn) * closing;
-      if constexpr (!Tensile) f = f > 0.0 ? f : 0.0;
-      fx -= f * nx, fy -= f * ny, fz -= f * nz;
-      const double fl = 0.5 * f * dist;  // half: the partner adds the other half
-      sxx += fl * nx * nx, syy += fl * ny * ny, szz += fl * nz * nz;
-      sxy += fl * nx * ny, sxz += fl * nx * nz, syz += fl * ny * nz;
-      const double kc = 0.5 * kn;
-      cx += kc * lx * lx * nx * nx, cy += kc * ly * ly * ny * ny, cz += kc * lz * lz * nz * nz;
-      ++sums.contacts;
+      const std::uint32_t e = list.entry_pair(k);
+      const Vec3& f = pair_force[e & ~NeighbourList::kSideB];
+      const double side = (e & NeighbourList::kSideB) ? 1.0 : -1.0;
+      fx += side * f[0], fy += side * f[1], fz += side * f[2];
     }
     p.force[i] = {fx, fy, fz};
-    const double terms[GrainSums::kSize] = {sxx, syy, szz, sxy, sxz, syz, cx, cy, cz,
-                                            mi * ui[0] * ui[0], mi * ui[1] * ui[1], mi * ui[2] * ui[2],
-                                            mi * ui[0] * ui[1], mi * ui[0] * ui[2], mi * ui[1] * ui[2]};
-    for (int c = 0; c < GrainSums::kSize; ++c) v[c] += to_fixed(terms[c]);
   }
   return sums;
 }
@@ -71,11 +100,13 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
 
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                  const ContactLaw& law) {
+  // Per-pair scratch, kept between calls (one thread per rank).
+  static thread_local std::vector<Vec3> pair_force;
   if (law.model == ContactModel::linear)
-    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law)
-                               : forces<ContactModel::linear, false>(p, cell, list, law);
-  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law)
-                             : forces<ContactModel::hertz, false>(p, cell, list, law);
+    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, pair_force)
+                               : forces<ContactModel::linear, false>(p, cell, list, law, pair_force);
+  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, pair_force)
+                             : forces<ContactModel::hertz, false>(p, cell, list, law, pair_force);
 }
 
 namespace {

@@ -72,9 +72,49 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell) {
     partner_.insert(partner_.end(), found.begin(), found.end());
     offset_[i + 1] = partner_.size();
   }
+  make_pairs(p);
   s_at_build_.assign(p.s.begin(), p.s.begin() + static_cast<std::ptrdiff_t>(p.owned));
   length_at_build_ = cell.length;
   ++builds_;
+}
+
+void NeighbourList::make_pairs(const DemParticles& p) {
+  const std::size_t owned = p.owned;
+  entry_pair_.assign(partner_.size(), 0);
+  pair_a_.clear(), pair_b_.clear();
+  pair_offset_.assign(owned + 1, 0);
+  std::vector<std::uint32_t> ghost_a, ghost_b;
+  std::vector<std::size_t> ghost_entries;  // entries pointing to ghost-a pairs, fixed up below
+  for (std::size_t i = 0; i < owned; ++i) {
+    pair_offset_[i] = pair_a_.size();
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      const std::uint32_t j = partner_[k];
+      if (p.gid[j] > p.gid[i]) {
+        entry_pair_[k] = static_cast<std::uint32_t>(pair_a_.size());
+        pair_a_.push_back(static_cast<std::uint32_t>(i)), pair_b_.push_back(j);
+      } else if (j >= owned) {  // a ghost with the lower gid: its pair lives here, for i's force
+        entry_pair_[k] = static_cast<std::uint32_t>(ghost_a.size()) | kSideB;
+        ghost_a.push_back(j), ghost_b.push_back(static_cast<std::uint32_t>(i));
+        ghost_entries.push_back(k);
+      }
+    }
+  }
+  pair_offset_[owned] = pair_a_.size();
+  // Entries whose partner is an owned grain of lower gid: the pair was made from the partner's list.
+  for (std::size_t i = 0; i < owned; ++i)
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      const std::uint32_t j = partner_[k];
+      if (j >= owned || p.gid[j] > p.gid[i]) continue;
+      const auto first = partner_.begin() + static_cast<std::ptrdiff_t>(offset_[j]);
+      const auto last = partner_.begin() + static_cast<std::ptrdiff_t>(offset_[j + 1]);
+      const auto at = std::lower_bound(first, last, p.gid[i], [&](std::uint32_t x, std::int64_t g) { return p.gid[x] < g; });
+      entry_pair_[k] = entry_pair_[static_cast<std::size_t>(at - partner_.begin())] | kSideB;
+    }
+  const auto base = static_cast<std::uint32_t>(pair_a_.size());
+  for (std::size_t k : ghost_entries) entry_pair_[k] = ((entry_pair_[k] & ~kSideB) + base) | kSideB;
+  pair_a_.insert(pair_a_.end(), ghost_a.begin(), ghost_a.end());
+  pair_b_.insert(pair_b_.end(), ghost_b.begin(), ghost_b.end());
+  if (pair_a_.size() >= kSideB) throw std::length_error("neighbour list: more than 2^31 pairs on one rank");
 }
 
 bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const {

@@ -4,6 +4,11 @@
 /// decomposition can change. Built from one bin grid per species (bins ≥ that species' diameter + skin): a small
 /// grain scans ±1 small-grain bins and ±1 large-grain bins, a large grain ±2–3 small-grain bins, so size ratio 3
 /// never makes small grains test each other across large-grain-sized bins.
+/// Besides the full lists, each pair within cutoff gets one *pair* slot so that its force is computed once
+/// (half the work of full lists): pair (a, b) has gid_a < gid_b and at least one owned member; the pairs whose a
+/// is owned come first, grouped by a and in gid_b order (a's share of the global sums), then the pairs whose a
+/// is a ghost (computed here for b's force only; a's owner counts them). Every full-list entry points to its
+/// pair and says which side it is.
 /// Rebuilt when the largest displacement since the build (plus the cell's deformation acting on the longest
 /// cutoff) could bring an unlisted pair into contact: 2·max|Δr| + max|ΔL/L|·(2 r_max + skin) > skin.
 #pragma once
@@ -27,14 +32,26 @@ class NeighbourList {
   std::size_t begin(std::size_t i) const { return offset_[i]; }
   std::size_t end(std::size_t i) const { return offset_[i + 1]; }
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
-  std::size_t pairs() const { return partner_.size(); }
+  /// Pair slot of full-list entry k, with kSideB set when the list's owner is the pair's b.
+  std::uint32_t entry_pair(std::size_t k) const { return entry_pair_[k]; }
+  static constexpr std::uint32_t kSideB = 1u << 31;
+  /// Pair slots: [pair_begin(i), pair_begin(i + 1)) have a = owned grain i; [pair_begin(owned), pair_count())
+  /// have a ghost a.
+  std::size_t pair_begin(std::size_t i) const { return pair_offset_[i]; }
+  std::size_t pair_count() const { return pair_a_.size(); }
+  std::uint32_t pair_a(std::size_t q) const { return pair_a_[q]; }
+  std::uint32_t pair_b(std::size_t q) const { return pair_b_[q]; }
+  std::size_t pairs() const { return partner_.size(); }  ///< full-list entries
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
 
  private:
+  void make_pairs(const DemParticles& p);
   double skin_;
   std::vector<std::size_t> offset_;
   std::vector<std::uint32_t> partner_;
+  std::vector<std::uint32_t> entry_pair_, pair_a_, pair_b_;
+  std::vector<std::size_t> pair_offset_;
   std::vector<Vec3> s_at_build_;
   Vec3 length_at_build_{0, 0, 0};
   double max_radius_ = 0.0;
