@@ -286,10 +286,8 @@ void read_dem(const toml::table& root, Job& job) {
   const auto tmax = s.number("max_time", 0.0, 1e9, true, false, "cap of the compaction time, in τ");
   const auto every = s.number("progress_interval", 0.0, 1e9, true, false, "τ between progress lines");
   const auto partition = s.choice("partition", {"grid", "metis"});
-  const auto drag = s.number("velocity_damping", 0.0, 1e3, false, false, "drag rate on the fluctuating velocities, in 1/τ");
   s.reject_unknown();
   if (partition) d.partition = *partition;
-  if (drag) o.velocity_damping = *drag;
   if (contact) o.law.model = *contact == "hertz" ? engine::dem::ContactModel::hertz : engine::dem::ContactModel::linear;
   if (kappa) d.stiffness_level = *kappa;
   o.law.stiffness = o.law.model == engine::dem::ContactModel::hertz ? std::pow(d.stiffness_level, 1.5) : d.stiffness_level;
@@ -457,7 +455,6 @@ std::string Job::to_toml() const {
                                    {"phi_drift_window", o.phi_drift_window},
                                    {"max_time", dem.max_time},
                                    {"progress_interval", dem.progress_interval},
-                                   {"velocity_damping", o.velocity_damping},
                                    {"partition", dem.partition}});
   }
   std::ostringstream out;

@@ -87,7 +87,7 @@ void DemSystem::step() {
   auto kick = [&] {
     for (std::size_t i = 0; i < p_.owned; ++i)
       for (int a = 0; a < 3; ++a)
-        p_.u[i][a] += half * (p_.force[i][a] / p_.mass[i] - (cell_.strain_rate[a] + options_.velocity_damping) * p_.u[i][a]);
+        p_.u[i][a] += half * (p_.force[i][a] / p_.mass[i] - cell_.strain_rate[a] * p_.u[i][a]);
   };
   kick();
   for (std::size_t i = 0; i < p_.owned; ++i)

@@ -45,11 +45,6 @@ struct DemOptions {
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
   /// multiplied by this factor (0: start from rest, the quasi-static compression of the paper).
   double initial_velocity_scale = 0.0;
-  /// Drag on the fluctuating velocities, m u̇ = F − m (ε̇ + γ_u) ∘ u, in 1/τ (0: contact damping only). The
-  /// contact dashpots damp a mode at a rate ∝ ω² (stiffness-proportional), so the soft collective modes of a
-  /// jammed frictionless packing ring for hundreds of τ; a drag of order 1/τ damps them at a rate ∝ γ_u.
-  /// It acts only on motion: an equilibrium (u = 0, forces balanced) is one with or without it.
-  double velocity_damping = 0.0;
   // Equilibrium criteria (PROTOCOL.md §3)
   double force_tolerance = 1e-4;       ///< max |net force| on a non-rattler / (P ⟨d⟩²)
   double stress_tolerance = 1e-4;      ///< max |σ_aa / P_a − 1|
