@@ -136,8 +136,7 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
   const auto dem0 = std::chrono::steady_clock::now();
   engine::dem::EquilibriumCheck c = dem.check();
   while (!c.equilibrated && dem.time() < cap) {
-    const auto target = dem.steps() + static_cast<std::uint64_t>(std::ceil(std::min(interval, cap - dem.time()) / dem.time_step()));
-    c = dem.run_to_equilibrium(target);
+    c = dem.run_until(std::min(dem.time() + interval, cap));
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem0).count();
     if (root) {
       std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "

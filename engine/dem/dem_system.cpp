@@ -180,10 +180,20 @@ std::vector<ContactRecord> DemSystem::contacts() {
 }
 
 EquilibriumCheck DemSystem::run_to_equilibrium(std::uint64_t max_steps) {
-  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.5 / dt_)));
   EquilibriumCheck c = check();
   while (!c.equilibrated && steps_ < max_steps) {
-    for (std::uint64_t k = 0; k < every && steps_ < max_steps; ++k) step();
+    const double next = time_ + 0.5;
+    while (time_ < next && steps_ < max_steps) step();
+    c = check();
+  }
+  return c;
+}
+
+EquilibriumCheck DemSystem::run_until(double until) {
+  EquilibriumCheck c = check();
+  while (!c.equilibrated && time_ < until) {
+    const double next = std::min(time_ + 0.5, until);
+    while (time_ < next) step();
     c = check();
   }
   return c;

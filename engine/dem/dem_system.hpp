@@ -85,6 +85,8 @@ class DemSystem {
   EquilibriumCheck check();
   /// Steps until check() passes (tested every 0.5 τ) or max_steps; returns the last check.
   EquilibriumCheck run_to_equilibrium(std::uint64_t max_steps);
+  /// The same, stopping at time `until` (τ) instead.
+  EquilibriumCheck run_until(double until);
 
   /// Every touching pair whose lower-gid grain this rank owns, once, in (a, b) gid order, with its normal force
   /// (over all ranks: every touching pair exactly once). Collective: refreshes the ghosts' velocities first (a
