@@ -24,6 +24,7 @@
 #include "job.hpp"
 #include "job_error.hpp"
 #include "seed_command.hpp"
+#include "statistics_report.hpp"
 
 namespace phistar::app {
 
@@ -147,9 +148,12 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
     }
   }
 
+  std::vector<double> sensitivity;
+  const engine::dem::NetworkStatistics stats = dem.statistics(&sensitivity);
   const auto contacts = decomposition::gather_contacts(comm, dem);
   io::StateFile f;
   f.state = decomposition::gather_state(comm, dem);
+  f.grain_values["volume_sensitivity"] = decomposition::gather_values(comm, dem, sensitivity);
   if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
   const std::size_t n = dem.grains();
   const double z = 2.0 * static_cast<double>(contacts.size()) / static_cast<double>(n);
@@ -165,6 +169,8 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
                    {"steps", static_cast<double>(dem.steps())}, {"coordination", z}, {"coordination_star", z_star},
                    {"rattler_fraction", rattler_fraction}, {"stress_error", c.stress_error},
                    {"max_unbalanced_force", c.max_force}};
+  f.observables.merge(statistics_observables(stats));
+  f.ranks = comm.size();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   nlohmann::ordered_json result = {
       {"job", job.name},
@@ -184,7 +190,8 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
         {"kinetic_per_grain", c.kinetic_per_grain}, {"phi_drift", c.phi_drift}}},
       {"seed",
        {{"phi1", seed.packing_fraction}, {"collisions_per_grain", seed.collisions_per_particle},
-        {"growth_rate", seed.growth_rate}}}};
+        {"growth_rate", seed.growth_rate}}},
+      {"statistics", statistics_json(stats)}};
   try {
     io::write_state_file((dir / "final.h5").string(), f);
     write_text_atomically(dir / "result.json", result.dump(2) + "\n");
@@ -192,6 +199,7 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
+  print_statistics(stats);
   std::printf("  result      Phi* = %.6f   z* = %.3f   rattlers = %.2f %%   (%s after %.1f tau, %llu steps, %.1f s)\n",
               dem.packing_fraction(), z_star, 100.0 * rattler_fraction,
               c.equilibrated ? "equilibrated" : "NOT EQUILIBRATED: time cap reached", dem.time(),

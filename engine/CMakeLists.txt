@@ -10,6 +10,8 @@ add_library(phistar_engine
   dem/dem_particles.cpp
   dem/neighbour_list.cpp
   dem/contact_forces.cpp
+  dem/contact_network.cpp
+  dem/statistics.cpp
   dem/dem_system.cpp)
 target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)

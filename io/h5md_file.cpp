@@ -187,6 +187,10 @@ void write_state_file(const std::string& path, const StateFile& f) {
       write_dataset(all, "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n}, s.diameter.data());
       write_dataset(all, "species", H5T_NATIVE_INT32, H5T_STD_I32LE, {n}, s.species.data());
       write_dataset(all, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, {n}, s.id.data());
+      for (const auto& [name, values] : f.grain_values) {
+        if (values.size() != n) throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " values for " + std::to_string(n) + " grains");
+        write_dataset(all, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n}, values.data());
+      }
     }
     if (!f.contact_pairs.empty()) {
       Handle contacts = group(file, "contacts");
@@ -233,8 +237,8 @@ StateFile read_state_file(const std::string& path) {
   StateFile f;
   auto& s = f.state;
   const auto edges = read_vector<double>(file, "/particles/all/box/edges", H5T_NATIVE_DOUBLE, 3, 1, path);
-  if (edges[0] != edges[1] || edges[0] != edges[2]) throw std::runtime_error(path + ": only cubic boxes are supported");
-  s.box = edges[0];
+  f.edges = {edges[0], edges[1], edges[2]};
+  s.box = edges[0];  // a DEM state's cell is orthorhombic: f.edges has the three lengths
   s.diameter = read_vector<double>(file, "/particles/all/diameter", H5T_NATIVE_DOUBLE, 0, 1, path);
   const hsize_t n = s.diameter.size();
   s.position = unflatten(read_vector<double>(file, "/particles/all/position", H5T_NATIVE_DOUBLE, n, 2, path));

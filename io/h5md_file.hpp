@@ -20,9 +20,13 @@ namespace phistar::io {
 struct StateFile {
   engine::HardSphereState state;
   engine::Vec3 edges{0.0, 0.0, 0.0};  ///< orthorhombic cell of a DEM state; all zero: the cube state.box
+                                      ///< (read_state_file fills it; state.box = edges[0])
   std::vector<std::array<std::int64_t, 2>> contact_pairs;  ///< written when non-empty
   std::vector<double> contact_force;
   std::map<std::string, double> observables;
+  /// Extra per-grain values written as /particles/all/<name> [N] in the grains' order (final states:
+  /// volume_sensitivity). Not read back by read_state_file.
+  std::map<std::string, std::vector<double>> grain_values;
   std::string job_text;
   int ranks = 1;
 };

@@ -12,11 +12,14 @@ phistar_serial_test(test_seeding SOURCES unit/test_seeding.cpp LIBS ${ENGINE_LIB
 phistar_serial_test(test_dem_contact SOURCES unit/test_dem_contact.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_dem_forces SOURCES unit/test_dem_forces.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_dem_system SOURCES unit/test_dem_system.cpp LIBS ${ENGINE_LIBS})
+phistar_serial_test(test_statistics SOURCES unit/test_statistics.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_job SOURCES unit/test_job.cpp LIBS phistar_io)
 phistar_serial_test(test_h5md SOURCES unit/test_h5md.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
 
 phistar_mpi_test(test_mpi_communicator RANKS 2 SOURCES mpi/test_communicator.cpp mpi/mpi_main.cpp
                  LIBS phistar_decomposition phistar_io)
+phistar_mpi_test(test_mpi_statistics RANKS 2 SOURCES mpi/test_statistics_mpi.cpp mpi/mpi_main.cpp
+                 LIBS phistar_decomposition)
 phistar_mpi_test(test_mpi_dem_decomposition RANKS 2 SOURCES mpi/test_dem_decomposition.cpp mpi/mpi_main.cpp
                  LIBS phistar_decomposition)
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "dem/dem_system.hpp"
 
+#include "dem/contact_network.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -104,31 +106,9 @@ void DemSystem::step() {
 
 EquilibriumCheck DemSystem::check() {
   EquilibriumCheck c;
-  // Force-carrying contact network of the owned grains (partners may be ghosts).
   const std::size_t n = p_.owned;
-  std::vector<std::vector<std::uint32_t>> touching(n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
-      const std::uint32_t j = list_.partner(k);
-      const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
-      const double contact = p_.radius[i] + p_.radius[j];
-      if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] < contact * contact) touching[i].push_back(j);
-    }
-  // Rattlers: grains with < 4 contacts among non-rattlers, removed until none is left (the 4-core of the
-  // network, unique, so the order of removal — within a rank and across ranks — does not matter). A removal
-  // can make a rattler of a grain on another rank: sweep, refresh the ghosts' flags, repeat until no rank changes.
-  std::vector<std::int32_t> rattler(p_.size(), 0);
-  for (bool changed = true; changed;) {
-    bool local = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (rattler[i]) continue;
-      int degree = 0;
-      for (std::uint32_t j : touching[i]) degree += !rattler[j];
-      if (degree < 4) rattler[i] = 1, local = true;
-    }
-    domain_->forward(rattler);
-    changed = domain_->any(local);
-  }
+  const ContactNetwork net = find_contact_network(p_, cell_, list_, *domain_);
+  const auto& rattler = net.rattler;
   FixedPoint kinetic = 0;
   std::int64_t rattlers = 0, contacts = 0;
   double max_force = 0.0;
@@ -141,7 +121,7 @@ EquilibriumCheck DemSystem::check() {
     const double f = std::sqrt(p_.force[i][0] * p_.force[i][0] + p_.force[i][1] * p_.force[i][1] +
                                p_.force[i][2] * p_.force[i][2]);
     max_force = std::max(max_force, f / (mean_diameter_ * mean_diameter_));
-    for (std::uint32_t j : touching[i]) contacts += !rattler[j];
+    for (std::size_t k = net.begin(i); k < net.end(i); ++k) contacts += !rattler[net.partner[k]];
   }
   domain_->sum(std::span<FixedPoint>(&kinetic, 1));
   c.rattlers = static_cast<std::size_t>(domain_->sum(rattlers));
@@ -158,6 +138,12 @@ EquilibriumCheck DemSystem::check() {
   c.equilibrated = c.max_force < options_.force_tolerance && c.stress_error < options_.stress_tolerance &&
                    c.kinetic_per_grain < options_.kinetic_tolerance && c.phi_drift < options_.phi_drift_tolerance;
   return c;
+}
+
+NetworkStatistics DemSystem::statistics(std::vector<double>* sensitivity) {
+  domain_->refresh_ghosts(p_);
+  const auto& t = options_.target_stress;
+  return network_statistics(p_, cell_, list_, options_.law, (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
 }
 
 std::vector<ContactRecord> DemSystem::contacts() {

@@ -28,6 +28,7 @@
 #include "dem/dem_particles.hpp"
 #include "dem/domain.hpp"
 #include "dem/neighbour_list.hpp"
+#include "dem/statistics.hpp"
 #include "hard_sphere_state.hpp"
 
 namespace phistar::engine::dem {
@@ -93,6 +94,9 @@ class DemSystem {
   /// step ends with the owned grains' second half-kick, after the ghosts were copied).
   std::vector<ContactRecord> contacts();
   std::size_t grains() const { return grains_; }  ///< over all ranks
+  /// Contact-network statistics of the current state (statistics.hpp); `sensitivity`, if given, gets
+  /// Σ_l f_kl / P per owned grain. Collective: refreshes the ghosts' velocities first.
+  NetworkStatistics statistics(std::vector<double>* sensitivity = nullptr);
   double packing_fraction() const;
   Eigen::Matrix3d stress() const { return stress_; }
   double time() const { return time_; }

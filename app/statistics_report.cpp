@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#include "statistics_report.hpp"
+
+#include <cstdio>
+#include <vector>
+
+namespace phistar::app {
+
+namespace {
+std::string pair_label(int i, int j) { return std::to_string(i + 1) + std::to_string(j + 1); }
+
+nlohmann::ordered_json matrix(const Eigen::Matrix3d& m) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int a = 0; a < 3; ++a) rows.push_back({m(a, 0), m(a, 1), m(a, 2)});
+  return rows;
+}
+}  // namespace
+
+nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st) {
+  const int S = st.species;
+  nlohmann::ordered_json z, x0, F, F2, family, sensitivity;
+  for (int i = 0; i < S; ++i) {
+    for (int j = 0; j < S; ++j) z[pair_label(i, j)] = st.z(i, j);
+    x0[std::to_string(i + 1)] = st.x0(i);
+    sensitivity[std::to_string(i + 1)] = st.sensitivity_mean[i];
+    for (int j = i; j < S; ++j) {
+      family[pair_label(i, j)] = st.family[i * S + j];
+      F[pair_label(i, j)] = st.force_mean[i * S + j];
+      F2[pair_label(i, j)] = st.force_width[i * S + j];
+    }
+  }
+  const std::int64_t small_grains = st.grains.empty() ? 0 : st.grains[0];
+  return {{"grains", st.grains},
+          {"contacts", st.contacts},
+          {"touching_pairs", st.touching},
+          {"rattlers", st.rattlers_total()},
+          {"x0", x0},
+          {"z", z},
+          {"z_star", st.z_star()},
+          {"isostatic_excess", st.isostatic_excess()},
+          {"contacts_per_family", family},
+          {"F", F},
+          {"F2", F2},
+          {"mean_force", st.mean_force},
+          {"force_histogram", {{"bin_width", st.histogram_bin}, {"of", "f / <f>, last bin open"}, {"counts", st.histogram}}},
+          {"stress_from_contacts", matrix(st.stress)},
+          {"fabric", matrix(st.fabric)},
+          {"fabric_deviator", matrix(st.fabric_deviator())},
+          {"volume_sensitivity_mean", sensitivity},
+          {"force_free_small_fraction", small_grains > 0 ? st.x0(0) : 0.0}};
+}
+
+std::map<std::string, double> statistics_observables(const engine::dem::NetworkStatistics& st) {
+  std::map<std::string, double> out;
+  const int S = st.species;
+  for (int i = 0; i < S; ++i) {
+    for (int j = 0; j < S; ++j) out["z_" + pair_label(i, j)] = st.z(i, j);
+    out["x0_" + std::to_string(i + 1)] = st.x0(i);
+    for (int j = i; j < S; ++j) {
+      out["F_" + pair_label(i, j)] = st.force_mean[i * S + j];
+      out["F2_" + pair_label(i, j)] = st.force_width[i * S + j];
+    }
+  }
+  out["contacts"] = static_cast<double>(st.contacts);
+  out["isostatic_excess"] = static_cast<double>(st.isostatic_excess());
+  out["fabric_deviator_norm"] = st.fabric_deviator().norm();
+  return out;
+}
+
+void print_statistics(const engine::dem::NetworkStatistics& st) {
+  const int S = st.species;
+  std::printf("  contacts    Nc = %lld force-carrying, z* = %.4f, Nc - 3(N'-1) = %lld, rattlers %lld",
+              static_cast<long long>(st.contacts), st.z_star(), static_cast<long long>(st.isostatic_excess()),
+              static_cast<long long>(st.rattlers_total()));
+  for (int i = 0; i < S; ++i) std::printf("%s x0_%d = %.2f %%", i == 0 ? " (" : ",", i + 1, 100.0 * st.x0(i));
+  std::printf(")\n  z_ij       ");
+  for (int i = 0; i < S; ++i)
+    for (int j = 0; j < S; ++j) std::printf(" z%d%d = %.3f", i + 1, j + 1, st.z(i, j));
+  std::printf("\n  forces     ");
+  for (int i = 0; i < S; ++i)
+    for (int j = i; j < S; ++j)
+      std::printf(" F%d%d = %.3f (F2 %.2f)", i + 1, j + 1, st.force_mean[i * S + j], st.force_width[i * S + j]);
+  std::printf("  [P d^2]\n");
+}
+
+}  // namespace phistar::app

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: MIT
+/// How the contact-network statistics of a final state are reported: a JSON block for result.json, scalar
+/// observables for the H5MD file, and a few summary lines on stdout. Species are labelled from 1 (smallest), so
+/// "z_12" is the mean number of contacts of a small grain with large ones, as in the paper.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/statistics.hpp"
+
+namespace phistar::app {
+
+nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st);
+/// z_ij, x0_i, F_ij, F2_ij, z_star, contacts, isostatic_excess, fabric_deviator_norm … as H5MD observables.
+std::map<std::string, double> statistics_observables(const engine::dem::NetworkStatistics& st);
+void print_statistics(const engine::dem::NetworkStatistics& st);
+
+}  // namespace phistar::app

@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: MIT
+// Contact-network statistics on exactly 2 ranks against one process:
+//  - rattlers of a diluted FCC lattice (cascades of removals, some across the rank boundary) are the same grains;
+//  - every statistic of a dense binary state is the same, bitwise (counts, force moments, tensors, histogram).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <random>
+
+#include "communicator.hpp"
+#include "dem/contact_network.hpp"
+#include "dem/statistics.hpp"
+#include "ls/placement.hpp"
+#include "ls/seeding.hpp"
+#include "mpi_domain.hpp"
+#include "partition.hpp"
+
+using namespace phistar;
+using namespace phistar::engine;
+using namespace phistar::engine::dem;
+using decomposition::Communicator;
+
+namespace {
+HardSphereState diluted_fcc() {
+  const HardSphereState fcc = place_fcc(binary_composition(864, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
+  HardSphereState out;
+  out.box = fcc.box;
+  std::mt19937_64 rng(5);
+  for (std::size_t i = 0; i < fcc.size(); ++i)
+    if (std::uniform_real_distribution<double>(0, 1)(rng) > 0.45) {
+      out.position.push_back(fcc.position[i]), out.velocity.push_back({0, 0, 0});
+      out.diameter.push_back(1.0), out.species.push_back(0), out.id.push_back(fcc.id[i]);
+    }
+  return out;
+}
+
+/// The state in a cell shrunk by `squeeze`, on rank 0 of `comm` only (the others get nothing), distributed.
+DemParticles distributed(const HardSphereState& s, double squeeze, PeriodicCell& cell, decomposition::MpiDomain& domain,
+                         NeighbourList& list, double halo) {
+  DemParticles p = particles_from(domain.rank() == 0 ? s : HardSphereState{}, cell);
+  cell.length = {s.box * squeeze, s.box * squeeze, s.box * squeeze};
+  domain.redistribute(p, cell, halo);
+  list.build(p, cell);
+  return p;
+}
+}  // namespace
+
+TEST(StatisticsMpi, RattlerCascadesAcrossTheRankBoundary) {
+  const auto world = Communicator::world();
+  const HardSphereState s = diluted_fcc();
+  auto grid = std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1});
+  // Reference: one process (every rank computes it).
+  PeriodicCell ref_cell;
+  DemParticles ref = particles_from(s, ref_cell);
+  for (double& L : ref_cell.length) L *= 0.999;
+  NeighbourList ref_list(0.2);
+  ref_list.build(ref, ref_cell);
+  SerialDomain serial;
+  const ContactNetwork ref_net = find_contact_network(ref, ref_cell, ref_list, serial);
+  std::map<std::int64_t, int> ref_rattler;
+  std::int64_t crossing = 0;  // rattlers with ≥ 4 contacts of their own, next to a rattler owned by the other rank
+  for (std::size_t i = 0; i < ref.owned; ++i) {
+    ref_rattler[ref.gid[i]] = ref_net.rattler[i];
+    if (!ref_net.rattler[i] || ref_net.end(i) - ref_net.begin(i) < 4) continue;
+    for (std::size_t k = ref_net.begin(i); k < ref_net.end(i); ++k) {
+      const auto j = ref_net.partner[k];
+      crossing += ref_net.rattler[j] && grid->owner(ref.s[j]) != grid->owner(ref.s[i]);
+    }
+  }
+  EXPECT_GT(crossing, 0) << "the configuration has no cascade across the cut";
+
+  decomposition::MpiDomain domain(world, grid);
+  PeriodicCell cell;
+  NeighbourList list(0.2);
+  const DemParticles p = distributed(s, 0.999, cell, domain, list, 1.2);
+  const ContactNetwork net = find_contact_network(p, cell, list, domain);
+  std::int64_t wrong = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) wrong += net.rattler[i] != ref_rattler.at(p.gid[i]);
+  EXPECT_EQ(world.sum(wrong), 0);
+  EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), static_cast<std::int64_t>(s.size()));
+}
+
+TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
+  const auto world = Communicator::world();
+  SeedSpec spec;
+  spec.composition = binary_composition(700, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
+  const HardSphereState s = run_seeding(spec).state;
+  const ContactLaw law;
+  auto one = [&](std::shared_ptr<const decomposition::Partition> partition, const Communicator& comm) {
+    decomposition::MpiDomain domain(comm, partition);
+    PeriodicCell cell;
+    NeighbourList list(0.3);
+    const DemParticles p = distributed(s, 0.96, cell, domain, list, 3.3);
+    return network_statistics(p, cell, list, law, 1.0, domain);
+  };
+  const NetworkStatistics ref = one(std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1}), Communicator::self());
+  for (const auto& dims : {std::array<int, 3>{2, 1, 1}, std::array<int, 3>{1, 1, 2}}) {
+    const NetworkStatistics st = one(std::make_shared<decomposition::RankGrid>(dims), world);
+    EXPECT_EQ(st.grains, ref.grains);
+    EXPECT_EQ(st.rattlers, ref.rattlers);
+    EXPECT_EQ(st.contact_ends, ref.contact_ends);
+    EXPECT_EQ(st.family, ref.family);
+    EXPECT_EQ(st.contacts, ref.contacts);
+    EXPECT_EQ(st.touching, ref.touching);
+    EXPECT_EQ(st.histogram, ref.histogram);
+    EXPECT_EQ(st.force_mean, ref.force_mean);  // exact sums: the same bits
+    EXPECT_EQ(st.force_width, ref.force_width);
+    EXPECT_EQ(st.sensitivity_mean, ref.sensitivity_mean);
+    EXPECT_EQ(std::memcmp(st.stress.data(), ref.stress.data(), sizeof(double) * 9), 0);
+    EXPECT_EQ(std::memcmp(st.fabric.data(), ref.fabric.data(), sizeof(double) * 9), 0);
+    EXPECT_GT(st.contacts, 700);
+  }
+}

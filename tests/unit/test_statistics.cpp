@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// Contact-network statistics (PROTOCOL.md §4) against oracles:
+//  - an FCC crystal equilibrated under P: z = 12, no rattler, every force P(d − h)²/(2√2) (width 0), fabric I/3,
+//    stress from the contacts = the controller's stress = P, Σ_l f_kl / P = 12 f / P, N_c − 3(N' − 1) = 3N + 3;
+//  - a compressed binary packing: N1·z12 = N2·z21 exactly, and the z* formula of §4 equals 2 N_c / N';
+//  - a diluted FCC lattice: the rattlers are exactly those of an independent queue-based removal, including
+//    grains that only become rattlers after a neighbour is removed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "dem/contact_network.hpp"
+#include "dem/dem_system.hpp"
+#include "dem/statistics.hpp"
+#include "ls/placement.hpp"
+#include "ls/seeding.hpp"
+
+using namespace phistar::engine;
+using namespace phistar::engine::dem;
+
+TEST(Statistics, FccCrystalUnderPressure) {
+  const HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+  DemOptions options;
+  DemSystem dem(fcc, options);
+  ASSERT_TRUE(dem.run_to_equilibrium(200000).equilibrated);
+  std::vector<double> sensitivity;
+  const NetworkStatistics st = dem.statistics(&sensitivity);
+  ASSERT_EQ(st.species, 1);
+  EXPECT_EQ(st.grains[0], 108);
+  EXPECT_EQ(st.rattlers[0], 0);
+  EXPECT_EQ(st.contacts, 6 * 108);
+  EXPECT_EQ(st.touching, 6 * 108);
+  EXPECT_DOUBLE_EQ(st.z(0, 0), 12.0);
+  EXPECT_DOUBLE_EQ(st.z_star(), 12.0);
+  EXPECT_EQ(st.isostatic_excess(), 3 * 108 + 3);
+  const double h = 1.0 - 1.0 / std::cbrt(dem.packing_fraction() / (std::numbers::pi / (3.0 * std::numbers::sqrt2)));
+  const double f = (1.0 - h) * (1.0 - h) / (2.0 * std::numbers::sqrt2);
+  EXPECT_NEAR(st.force_mean[0], f, 1e-4 * f);
+  EXPECT_LT(st.force_width[0], 1e-4);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      EXPECT_NEAR(st.fabric(a, b), a == b ? 1.0 / 3.0 : 0.0, 1e-6);
+      EXPECT_NEAR(st.stress(a, b), dem.stress()(a, b), 1e-6);
+    }
+  EXPECT_NEAR(st.stress.trace() / 3.0, 1.0, options.stress_tolerance);
+  EXPECT_NEAR(st.sensitivity_mean[0], 12.0 * f, 1e-3);
+  for (double s : sensitivity) EXPECT_NEAR(s, 12.0 * f, 1e-3);
+  std::int64_t around_one = st.histogram[9] + st.histogram[10], total = 0;
+  for (auto c : st.histogram) total += c;
+  EXPECT_EQ(total, st.contacts);
+  EXPECT_EQ(around_one, st.contacts);  // every force is the mean
+}
+
+TEST(Statistics, BinaryIdentitiesHold) {
+  SeedSpec spec;
+  spec.composition = binary_composition(700, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
+  PeriodicCell cell;
+  DemParticles p = particles_from(run_seeding(spec).state, cell);
+  for (double& L : cell.length) L *= 0.96;  // Φ 0.66 → 0.75: a dense overlapping network
+  NeighbourList list(0.3);
+  list.build(p, cell);
+  SerialDomain domain;
+  const NetworkStatistics st = network_statistics(p, cell, list, ContactLaw{}, 1.0, domain);
+  ASSERT_EQ(st.species, 2);
+  ASSERT_GT(st.contacts, 700) << "touching " << st.touching << " rattlers " << st.rattlers_total();
+  EXPECT_EQ(st.contact_ends[0 * 2 + 1], st.contact_ends[1 * 2 + 0]);  // N1 z12 = N2 z21, as integers
+  EXPECT_NEAR(st.grains[0] * st.z(0, 1), st.grains[1] * st.z(1, 0), 1e-9);
+  EXPECT_EQ(st.family[0 * 2 + 1], st.contact_ends[0 * 2 + 1]);
+  EXPECT_EQ(2 * st.contacts, st.contact_ends[0] + st.contact_ends[1] + st.contact_ends[2] + st.contact_ends[3]);
+  // PROTOCOL.md §4: z* = [N1 (z11 + z12) + N2 (z21 + z22)] / (N − rattlers).
+  const double formula = (st.grains[0] * (st.z(0, 0) + st.z(0, 1)) + st.grains[1] * (st.z(1, 0) + st.z(1, 1))) /
+                         static_cast<double>(st.grains_total() - st.rattlers_total());
+  EXPECT_NEAR(formula, st.z_star(), 1e-12);
+  EXPECT_GE(st.touching, st.contacts);
+}
+
+TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
+  // FCC in contact (cell shrunk 0.1 %), 45 % of the grains deleted at random: degrees 0–12, cascades.
+  const HardSphereState fcc = place_fcc(binary_composition(864, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
+  HardSphereState diluted;
+  diluted.box = fcc.box;
+  std::mt19937_64 rng(5);
+  for (std::size_t i = 0; i < fcc.size(); ++i)
+    if (std::uniform_real_distribution<double>(0, 1)(rng) > 0.45) {
+      diluted.position.push_back(fcc.position[i]), diluted.velocity.push_back({0, 0, 0});
+      diluted.diameter.push_back(1.0), diluted.species.push_back(0), diluted.id.push_back(fcc.id[i]);
+    }
+  PeriodicCell cell;
+  DemParticles p = particles_from(diluted, cell);
+  for (double& L : cell.length) L *= 0.999;
+  NeighbourList list(0.2);
+  list.build(p, cell);
+  SerialDomain domain;
+  const ContactNetwork net = find_contact_network(p, cell, list, domain);
+  // Independent reference: degrees, then a queue of removals.
+  const std::size_t n = p.owned;
+  std::vector<int> degree(n);
+  std::vector<bool> removed(n, false);
+  std::vector<std::size_t> queue;
+  std::size_t first_round = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    degree[i] = static_cast<int>(net.end(i) - net.begin(i));
+    if (degree[i] < 4) removed[i] = true, queue.push_back(i), ++first_round;
+  }
+  while (!queue.empty()) {
+    const std::size_t i = queue.back();
+    queue.pop_back();
+    for (std::size_t k = net.begin(i); k < net.end(i); ++k)
+      if (const auto j = net.partner[k]; !removed[j] && --degree[j] < 4) removed[j] = true, queue.push_back(j);
+  }
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(net.rattler[i] != 0, removed[i]) << "grain " << p.gid[i];
+    total += removed[i];
+  }
+  EXPECT_GT(total, first_round) << "no cascade: the test configuration is too easy";
+  EXPECT_LT(total, n) << "no 4-core left";
+}
