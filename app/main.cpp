@@ -10,6 +10,7 @@
 
 #include "communicator.hpp"
 #include "run_command.hpp"
+#include "stats_command.hpp"
 #include "seed_command.hpp"
 #include "version.hpp"
 
@@ -31,6 +32,11 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", outdir, "output directory")->required();
   run->add_option("--sample", sample, "sample index k: the random stream of the job seed")->default_val(0);
 
+  std::string state, stats_json;
+  auto* stats = cli.add_subcommand("stats", "contact-network statistics of a saved final state (any number of MPI ranks)");
+  stats->add_option("state", state, "final.h5 written by phistar run")->required();
+  stats->add_option("-o,--output", stats_json, "also write the statistics as JSON");
+
   auto* check = cli.add_subcommand("check", "validate a job file and print the resolved job (all defaults filled)");
   check->add_option("job", job, "job file (TOML)")->required();
 
@@ -41,10 +47,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*seed) return phistar::app::seed_command(job, output, sample);
-  if (*run) {
+  if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
     try {
-      return phistar::app::run_command(job, outdir, sample);
+      return *run ? phistar::app::run_command(job, outdir, sample) : phistar::app::stats_command(state, stats_json);
     } catch (const std::exception& e) {
       // Past the point where ranks agree on errors: one rank's failure would leave the others waiting.
       std::fprintf(stderr, "error (rank %d): %s\n", phistar::decomposition::Communicator::world().rank(), e.what());

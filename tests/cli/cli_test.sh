@@ -56,6 +56,15 @@ check "run writes result.json" "grep -q '\"equilibrated\": true' '$work/run/samp
 if command -v h5dump > /dev/null; then
   check "final.h5 holds the contact network" "h5dump -H -d /contacts/pairs '$work/run/sample-0000/final.h5' > /dev/null"
 fi
+"$phistar" stats "$work/run/sample-0000/final.h5" -o "$work/stats.json" > "$work/stats.txt"; rc=$?
+check "stats recomputes the statistics of a final state" "[ $rc -eq 0 ] && grep -q 'z\* = ' '$work/stats.txt'"
+count() { grep -o "\"$1\": [0-9]*" "$2" | head -1; }
+check "stats finds the run's contacts and rattlers" \
+  "[ \"\$(count contacts '$work/stats.json')\" = \"\$(count contacts '$work/run/sample-0000/result.json')\" ] && [ \"\$(count rattlers '$work/stats.json')\" = \"\$(count rattlers '$work/run/sample-0000/result.json')\" ]"
+"$phistar" stats "$src/jobs/demo.toml" 2> "$work/err5.txt"; rc=$?
+check "stats of a non-HDF5 file exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'cannot open as an HDF5 file' '$work/err5.txt'"
+"$phistar" stats "$work/demo.h5" 2> "$work/err6.txt"; rc=$?
+check "stats of a seed file exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'not a DEM final state' '$work/err6.txt'"
 "$phistar" run "$work/tiny.toml" -o "$work/demo.h5/run" 2> "$work/err3.txt"; rc=$?  # a file in the way
 check "run with an unwritable output exits 2" "[ $rc -eq 2 ]"
 sed '/^\[dem\]/,$d' "$work/tiny.toml" > "$work/nodem.toml"

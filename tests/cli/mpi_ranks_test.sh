@@ -52,4 +52,8 @@ for case in "2 grid" "3 grid" "4 grid" "3 metis"; do
   done
   check "$1 ranks ($2): result.json records the rank count" "grep -q '\"ranks\": $1' '$work/r$1$2/sample-0000/result.json'"
 done
+"$mpiexec" -n 1 "$phistar" stats "$work/r1/sample-0000/final.h5" -o "$work/s1.json" > /dev/null 2>&1
+"$mpiexec" -n 2 --oversubscribe "$phistar" stats "$work/r1/sample-0000/final.h5" -o "$work/s2.json" > /dev/null 2>&1
+check "stats on 2 ranks writes the same JSON as on 1" "cmp -s '$work/s1.json' '$work/s2.json'"
+check "result.json holds the statistics" "grep -q '\"z_star\"' '$work/r1/sample-0000/result.json' && grep -q '\"F2\"' '$work/r1/sample-0000/result.json'"
 exit $fail

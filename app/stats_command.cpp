@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+#include "stats_command.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "communicator.hpp"
+#include "dem/dem_system.hpp"
+#include "h5md_file.hpp"
+#include "job.hpp"
+#include "mpi_domain.hpp"
+#include "partition.hpp"
+#include "statistics_report.hpp"
+
+namespace phistar::app {
+
+int stats_command(const std::string& state_path, const std::string& json_path) {
+  const auto comm = decomposition::Communicator::world();
+  const bool root = comm.rank() == 0;
+  io::StateFile f;
+  engine::dem::DemOptions options;
+  std::string job_text;
+  std::int32_t status = 0;
+  std::array<double, 3> edges{0, 0, 0};
+  if (root) {
+    try {
+      f = io::read_state_file(state_path);
+      if (f.contact_pairs.empty() && f.observables.count("equilibrated") == 0)
+        throw std::runtime_error(state_path + ": not a DEM final state (no /observables/equilibrated): a seed file?");
+      job_text = f.job_text;
+      options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
+      edges = f.edges;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      status = 2;
+    }
+  }
+  comm.broadcast(std::span<std::int32_t>(&status, 1));
+  if (status) return status;
+  comm.broadcast(job_text);
+  comm.broadcast(edges);
+  if (!root) options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
+  options.initial_velocity_scale = 1.0;  // the stored velocities as they are
+  auto partition = std::make_shared<decomposition::RankGrid>(decomposition::RankGrid::dims_for(comm.size(), edges));
+  decomposition::MpiDomain domain(comm, partition);
+  engine::dem::DemSystem dem(f.state, options, domain, edges);
+  const engine::dem::NetworkStatistics st = dem.statistics();
+  if (!root) return 0;
+  std::printf("phistar stats: %s (%zu grains, Phi = %.6f, %d rank%s)\n", state_path.c_str(), dem.grains(),
+              dem.packing_fraction(), comm.size(), comm.size() > 1 ? "s" : "");
+  print_statistics(st);
+  if (!json_path.empty()) {
+    const std::string tmp = json_path + ".tmp";
+    {
+      std::ofstream out(tmp);
+      nlohmann::ordered_json j = {{"file", state_path}, {"phi", dem.packing_fraction()}, {"statistics", statistics_json(st)}};
+      out << j.dump(2) << "\n";
+      if (!out.flush()) {
+        std::fprintf(stderr, "error: %s: cannot write\n", tmp.c_str());
+        return 2;
+      }
+    }
+    std::rename(tmp.c_str(), json_path.c_str());
+    std::printf("  wrote       %s\n", json_path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace phistar::app
