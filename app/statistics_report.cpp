@@ -18,7 +18,7 @@ nlohmann::ordered_json matrix(const Eigen::Matrix3d& m) {
 
 nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st) {
   const int S = st.species;
-  nlohmann::ordered_json z, x0, F, F2, family, sensitivity;
+  nlohmann::ordered_json z, x0, F, F2, Frms, family, sensitivity;
   for (int i = 0; i < S; ++i) {
     for (int j = 0; j < S; ++j) z[pair_label(i, j)] = st.z(i, j);
     x0[std::to_string(i + 1)] = st.x0(i);
@@ -27,6 +27,7 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
       family[pair_label(i, j)] = st.family[i * S + j];
       F[pair_label(i, j)] = st.force_mean[i * S + j];
       F2[pair_label(i, j)] = st.force_width[i * S + j];
+      Frms[pair_label(i, j)] = st.force_rms[i * S + j];
     }
   }
   const std::int64_t small_grains = st.grains.empty() ? 0 : st.grains[0];
@@ -41,6 +42,7 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
           {"contacts_per_family", family},
           {"F", F},
           {"F2", F2},
+          {"F_rms_over_mean", Frms},
           {"mean_force", st.mean_force},
           {"force_histogram", {{"bin_width", st.histogram_bin}, {"of", "f / <f>, last bin open"}, {"counts", st.histogram}}},
           {"stress_from_contacts", matrix(st.stress)},
@@ -59,6 +61,7 @@ std::map<std::string, double> statistics_observables(const engine::dem::NetworkS
     for (int j = i; j < S; ++j) {
       out["F_" + pair_label(i, j)] = st.force_mean[i * S + j];
       out["F2_" + pair_label(i, j)] = st.force_width[i * S + j];
+      out["F_rms_over_mean_" + pair_label(i, j)] = st.force_rms[i * S + j];
     }
   }
   out["contacts"] = static_cast<double>(st.contacts);
@@ -79,7 +82,8 @@ void print_statistics(const engine::dem::NetworkStatistics& st) {
   std::printf("\n  forces     ");
   for (int i = 0; i < S; ++i)
     for (int j = i; j < S; ++j)
-      std::printf(" F%d%d = %.3f (F2 %.2f)", i + 1, j + 1, st.force_mean[i * S + j], st.force_width[i * S + j]);
+      std::printf(" F%d%d = %.3f (std/mean %.2f, rms/mean %.2f)", i + 1, j + 1, st.force_mean[i * S + j],
+                  st.force_width[i * S + j], st.force_rms[i * S + j]);
   std::printf("  [P d^2]\n");
 }
 

@@ -82,7 +82,7 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
   st.contacts = domain.sum(st.contacts);
   st.touching = domain.sum(st.touching);
 
-  st.force_mean.assign(S * S, 0.0), st.force_width.assign(S * S, 0.0);
+  st.force_mean.assign(S * S, 0.0), st.force_width.assign(S * S, 0.0), st.force_rms.assign(S * S, 0.0);
   double total_f = 0.0;
   for (int a = 0; a < S; ++a)
     for (int b = a; b < S; ++b) {
@@ -93,6 +93,7 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
       const double mean = f1 / m;
       st.force_mean[a * S + b] = mean / pressure;  // d_min = 1
       st.force_width[a * S + b] = std::sqrt(std::max(0.0, f2 / m - mean * mean)) / mean;
+      st.force_rms[a * S + b] = std::sqrt(f2 / m) / mean;
     }
   const auto symmetric = [&](int at, double scale) {
     Eigen::Matrix3d t;

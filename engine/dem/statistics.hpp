@@ -28,7 +28,10 @@ struct NetworkStatistics {
   std::vector<std::int64_t> contact_ends;   ///< [i·S + j]: force-carrying contacts of species-i grains with species j
   std::vector<std::int64_t> family;         ///< [i·S + j], i ≤ j: force-carrying contacts of family ij (each once)
   std::vector<double> force_mean;           ///< [i·S + j], i ≤ j: mean force of family ij, in P d_min²
-  std::vector<double> force_width;          ///< [i·S + j], i ≤ j: std / mean of family ij
+  std::vector<double> force_width;          ///< [i·S + j], i ≤ j: std / mean of family ij (PROTOCOL.md §4)
+  /// [i·S + j], i ≤ j: √⟨f²⟩ / ⟨f⟩ = √(1 + width²). The paper's Table 3 "F2" columns match this second-moment
+  /// ratio (e.g. B10: std/mean 0.85 here ↔ 1.32 there, √(1 + 0.85²) = 1.31), so both are reported.
+  std::vector<double> force_rms;
   std::int64_t contacts = 0;                ///< N_c, force-carrying
   std::int64_t touching = 0;                ///< every touching pair, rattlers' included
   double mean_force = 0.0;                  ///< ⟨f⟩ over force-carrying contacts, in P d_min²

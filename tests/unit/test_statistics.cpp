@@ -39,6 +39,7 @@ TEST(Statistics, FccCrystalUnderPressure) {
   const double f = (1.0 - h) * (1.0 - h) / (2.0 * std::numbers::sqrt2);
   EXPECT_NEAR(st.force_mean[0], f, 1e-4 * f);
   EXPECT_LT(st.force_width[0], 1e-4);
+  EXPECT_NEAR(st.force_rms[0], 1.0, 1e-8);
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
       EXPECT_NEAR(st.fabric(a, b), a == b ? 1.0 / 3.0 : 0.0, 1e-6);
@@ -75,6 +76,8 @@ TEST(Statistics, BinaryIdentitiesHold) {
                          static_cast<double>(st.grains_total() - st.rattlers_total());
   EXPECT_NEAR(formula, st.z_star(), 1e-12);
   EXPECT_GE(st.touching, st.contacts);
+  for (int f : {0, 1, 3})  // families 11, 12, 22
+    EXPECT_NEAR(st.force_rms[f] * st.force_rms[f], 1.0 + st.force_width[f] * st.force_width[f], 1e-12);
 }
 
 TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
