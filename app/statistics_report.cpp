@@ -18,9 +18,9 @@ nlohmann::ordered_json matrix(const Eigen::Matrix3d& m) {
 
 nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st) {
   const int S = st.species;
-  nlohmann::ordered_json z, x0, F, F2, Frms, family, sensitivity;
+  nlohmann::ordered_json z, zr, x0, F, F2, Frms, family, sensitivity;
   for (int i = 0; i < S; ++i) {
-    for (int j = 0; j < S; ++j) z[pair_label(i, j)] = st.z(i, j);
+    for (int j = 0; j < S; ++j) z[pair_label(i, j)] = st.z(i, j), zr[pair_label(i, j)] = st.z_random(i, j);
     x0[std::to_string(i + 1)] = st.x0(i);
     sensitivity[std::to_string(i + 1)] = st.sensitivity_mean[i];
     for (int j = i; j < S; ++j) {
@@ -49,6 +49,11 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
           {"fabric", matrix(st.fabric)},
           {"fabric_deviator", matrix(st.fabric_deviator())},
           {"volume_sensitivity_mean", sensitivity},
+          {"q6", st.order.q6},
+          {"bonds", st.order.bonds},
+          {"crystal_like_fraction", st.order.crystal_fraction()},
+          {"order_thresholds", {{"bond", "distance < r_i + r_j + 0.2 d_min"}, {"connection", "q6(i).q6(j) > 0.7"}, {"crystal_like", ">= 8 connections"}}},
+          {"z_random_mixing", zr},
           {"force_free_small_fraction", small_grains > 0 ? st.x0(0) : 0.0}};
 }
 
@@ -65,6 +70,8 @@ std::map<std::string, double> statistics_observables(const engine::dem::NetworkS
     }
   }
   out["contacts"] = static_cast<double>(st.contacts);
+  out["q6"] = st.order.q6;
+  out["crystal_like_fraction"] = st.order.crystal_fraction();
   out["isostatic_excess"] = static_cast<double>(st.isostatic_excess());
   out["fabric_deviator_norm"] = st.fabric_deviator().norm();
   return out;
@@ -84,7 +91,11 @@ void print_statistics(const engine::dem::NetworkStatistics& st) {
     for (int j = i; j < S; ++j)
       std::printf(" F%d%d = %.3f (std/mean %.2f, rms/mean %.2f)", i + 1, j + 1, st.force_mean[i * S + j],
                   st.force_width[i * S + j], st.force_rms[i * S + j]);
-  std::printf("  [P d^2]\n");
+  std::printf("  [P d^2]\n  order       Q6 = %.4f over %lld bonds, crystal-like grains %.2f %%", st.order.q6,
+              static_cast<long long>(st.order.bonds), 100.0 * st.order.crystal_fraction());
+  if (S > 1)
+    std::printf(", z%d%d / random mixing = %.3f", S, S, st.z(S - 1, S - 1) / st.z_random(S - 1, S - 1));
+  std::printf("\n");
 }
 
 }  // namespace phistar::app

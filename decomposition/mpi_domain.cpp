@@ -109,4 +109,15 @@ void MpiDomain::forward(std::vector<std::int32_t>& values) {
                        [&](std::size_t g, std::int32_t v) { values[g] = v; });
 }
 
+void MpiDomain::forward(std::vector<double>& values, std::size_t width) {
+  if (comm_.size() == 1) return;
+  const std::size_t bytes = width * sizeof(double);
+  std::vector<std::byte> out(send_index_.size() * bytes), in(recv_offset_.back() * bytes);
+  for (std::size_t k = 0; k < send_index_.size(); ++k)
+    std::memcpy(out.data() + k * bytes, values.data() + send_index_[k] * width, bytes);
+  comm_.exchange(out, scaled(send_offset_, bytes), in, scaled(recv_offset_, bytes));
+  for (std::size_t k = 0; k < recv_offset_.back(); ++k)
+    std::memcpy(values.data() + (first_ghost_ + k) * width, in.data() + k * bytes, bytes);
+}
+
 }  // namespace phistar::decomposition

@@ -22,6 +22,7 @@ class MpiDomain final : public engine::dem::Domain {
   void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double halo) override;
   void refresh_ghosts(engine::dem::DemParticles& p) override;
   void forward(std::vector<std::int32_t>& values) override;
+  void forward(std::vector<double>& values, std::size_t width) override;
   void sum(std::span<engine::dem::FixedPoint> values) override { comm_.sum(values); }
   std::int64_t sum(std::int64_t value) override { return comm_.sum(value); }
   double max(double value) override { return comm_.max(value); }

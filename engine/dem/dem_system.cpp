@@ -141,9 +141,11 @@ EquilibriumCheck DemSystem::check() {
 }
 
 NetworkStatistics DemSystem::statistics(std::vector<double>* sensitivity) {
-  domain_->refresh_ghosts(p_);
+  redistribute();
   const auto& t = options_.target_stress;
-  return network_statistics(p_, cell_, list_, options_.law, (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
+  NetworkStatistics st = network_statistics(p_, cell_, list_, options_.law, (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
+  st.order = bond_order(p_, cell_, list_, *domain_);
+  return st;
 }
 
 std::vector<ContactRecord> DemSystem::contacts() {

@@ -94,8 +94,9 @@ class DemSystem {
   /// step ends with the owned grains' second half-kick, after the ghosts were copied).
   std::vector<ContactRecord> contacts();
   std::size_t grains() const { return grains_; }  ///< over all ranks
-  /// Contact-network statistics of the current state (statistics.hpp); `sensitivity`, if given, gets
-  /// Σ_l f_kl / P per owned grain. Collective: refreshes the ghosts' velocities first.
+  /// Contact-network statistics and bond order of the current state (statistics.hpp, bond_order.hpp);
+  /// `sensitivity`, if given, gets Σ_l f_kl / P per owned grain (in the owned order after the call). Collective:
+  /// redistributes the grains and rebuilds the lists first (fresh ghosts and bond candidates).
   NetworkStatistics statistics(std::vector<double>* sensitivity = nullptr);
   double packing_fraction() const;
   Eigen::Matrix3d stress() const { return stress_; }

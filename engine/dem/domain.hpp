@@ -32,6 +32,8 @@ class Domain {
   virtual void refresh_ghosts(DemParticles& p) = 0;
   /// Copies one value per owned grain into the ghost slots (values.size() == p.size()).
   virtual void forward(std::vector<std::int32_t>& values) = 0;
+  /// The same for `width` doubles per grain (values.size() == p.size() · width).
+  virtual void forward(std::vector<double>& values, std::size_t width) = 0;
 
   /// Global reductions, identical on every rank.
   virtual void sum(std::span<FixedPoint> values) = 0;
@@ -52,6 +54,7 @@ class SerialDomain final : public Domain {
   void redistribute(DemParticles& p, const PeriodicCell&, double) override { p.truncate_to_owned(); }
   void refresh_ghosts(DemParticles&) override {}
   void forward(std::vector<std::int32_t>&) override {}
+  void forward(std::vector<double>&, std::size_t) override {}
   void sum(std::span<FixedPoint>) override {}
   std::int64_t sum(std::int64_t value) override { return value; }
   double max(double value) override { return value; }

@@ -18,6 +18,14 @@ double NetworkStatistics::z_star() const {
   return carrying > 0 ? 2.0 * static_cast<double>(contacts) / static_cast<double>(carrying) : 0.0;
 }
 
+double NetworkStatistics::z_random(int i, int j) const {
+  double zi = 0.0;
+  std::int64_t ends_j = 0, ends = 0;
+  for (int k = 0; k < species; ++k) zi += z(i, k), ends_j += contact_ends[j * species + k];
+  for (auto e : contact_ends) ends += e;
+  return ends > 0 ? zi * static_cast<double>(ends_j) / static_cast<double>(ends) : 0.0;
+}
+
 std::int64_t NetworkStatistics::isostatic_excess() const { return contacts - 3 * (grains_total() - rattlers_total() - 1); }
 
 NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/bond_order.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/contact_network.hpp"
 #include "dem/dem_particles.hpp"
@@ -40,6 +41,7 @@ struct NetworkStatistics {
   Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();  ///< (1/V) Σ_c f_c |l_c| n_c ⊗ n_c over touching pairs
   Eigen::Matrix3d fabric = Eigen::Matrix3d::Zero();  ///< ⟨n ⊗ n⟩ over force-carrying contacts
   std::vector<double> sensitivity_mean;     ///< per species: mean of Σ_l f_kl / P over its grains
+  BondOrder order;                          ///< Q6, crystal-like grains (filled by DemSystem::statistics)
 
   std::int64_t grains_total() const;
   std::int64_t rattlers_total() const;
@@ -51,6 +53,10 @@ struct NetworkStatistics {
   double z_star() const;
   /// N_c − 3 (N' − 1): contacts beyond the isostatic count of a periodic frictionless network.
   std::int64_t isostatic_excess() const;
+  /// z_ij if contacts were placed at random among contact ends: a species-i grain's coordination Σ_k z_ik times
+  /// the share of all force-carrying contact ends held by species j. z22 / z22_random > 1 means large grains
+  /// touch each other more than random mixing would give (segregation).
+  double z_random(int i, int j) const;
   Eigen::Matrix3d fabric_deviator() const { return fabric - fabric.trace() / 3.0 * Eigen::Matrix3d::Identity(); }
 };
 

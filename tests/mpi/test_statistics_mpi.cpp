@@ -95,7 +95,9 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     PeriodicCell cell;
     NeighbourList list(0.3);
     const DemParticles p = distributed(s, 0.96, cell, domain, list, 3.3);
-    return network_statistics(p, cell, list, law, 1.0, domain);
+    NetworkStatistics st = network_statistics(p, cell, list, law, 1.0, domain);
+    st.order = bond_order(p, cell, list, domain);
+    return st;
   };
   const NetworkStatistics ref = one(std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1}), Communicator::self());
   for (const auto& dims : {std::array<int, 3>{2, 1, 1}, std::array<int, 3>{1, 1, 2}}) {
@@ -113,5 +115,8 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     EXPECT_EQ(std::memcmp(st.stress.data(), ref.stress.data(), sizeof(double) * 9), 0);
     EXPECT_EQ(std::memcmp(st.fabric.data(), ref.fabric.data(), sizeof(double) * 9), 0);
     EXPECT_GT(st.contacts, 700);
+    EXPECT_EQ(std::memcmp(&st.order.q6, &ref.order.q6, sizeof(double)), 0);
+    EXPECT_EQ(st.order.bonds, ref.order.bonds);
+    EXPECT_EQ(st.order.crystal_like, ref.order.crystal_like);
   }
 }

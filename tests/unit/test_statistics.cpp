@@ -52,6 +52,24 @@ TEST(Statistics, FccCrystalUnderPressure) {
   for (auto c : st.histogram) total += c;
   EXPECT_EQ(total, st.contacts);
   EXPECT_EQ(around_one, st.contacts);  // every force is the mean
+  EXPECT_NEAR(st.order.q6, 0.5745, 1e-3);  // Steinhardt's FCC value
+  EXPECT_EQ(st.order.bonds, 6 * 108);
+  EXPECT_EQ(st.order.crystal_like, 108);
+}
+
+TEST(BondOrder, RandomPackingIsDisordered) {
+  SeedSpec spec;
+  spec.composition = binary_composition(1000, 3.0, 0.0);
+  spec.phi0 = 0.05, spec.phi1 = 0.62, spec.growth_rate = 0.05;
+  PeriodicCell cell;
+  const DemParticles p = particles_from(run_seeding(spec).state, cell);
+  NeighbourList list(0.3);
+  list.build(p, cell);
+  SerialDomain domain;
+  const BondOrder order = bond_order(p, cell, list, domain);
+  EXPECT_GT(order.bonds, 4 * 1000);  // ~ 6–8 bonds per grain within 1.2 d
+  EXPECT_LT(order.q6, 0.05);
+  EXPECT_LT(order.crystal_fraction(), 0.02);
 }
 
 TEST(Statistics, BinaryIdentitiesHold) {
