@@ -6,6 +6,7 @@
 /// cell is held fixed and `--steps` steps are timed (wall clock, rank 0, after a barrier-like reduction).
 /// `--lammps-data FILE` writes the timed starting configuration (atom_style sphere, with velocities) so that
 /// bench/lammps/ can run LAMMPS on exactly the same grains.
+/// Also times the contact statistics of the final state (DemSystem::statistics), in units of steps.
 /// Usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE]
 #include <array>
 #include <chrono>
@@ -139,6 +140,15 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto pairs = comm.sum(static_cast<std::int64_t>(dem.neighbours().pairs()));
   const auto ghosts = comm.sum(static_cast<std::int64_t>(dem.particles().size() - dem.particles().owned));
+  // Cost of the final-state statistics (issue #4: < 5 % of the DEM run that made the state).
+  comm.barrier();
+  const auto s0 = std::chrono::steady_clock::now();
+  const auto stats = dem.statistics();
+  comm.barrier();
+  const double stats_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  if (comm.rank() == 0)
+    std::printf("statistics: %.3f s = the cost of %.0f steps (z* = %.3f, Q6 = %.4f)\n", stats_wall,
+                stats_wall / (wall / static_cast<double>(steps)), stats.z_star(), stats.order.q6);
   if (comm.rank() == 0)
     std::printf("bench_dem N=%zu ranks=%d (%s) kappa=%g phi=%.4f steps=%ld wall=%.3f s  %.3e particle-steps/s  "
                 "(%.3e per rank)  list entries/grain %.1f  ghosts/grain %.2f  rebuilds %llu\n",
