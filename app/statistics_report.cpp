@@ -54,6 +54,8 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
           {"crystal_like_fraction", st.order.crystal_fraction()},
           {"order_thresholds", {{"bond", "distance < r_i + r_j + 0.2 d_min"}, {"connection", "q6(i).q6(j) > 0.7"}, {"crystal_like", ">= 8 connections"}}},
           {"z_random_mixing", zr},
+          {"g_largest", {{"species", st.g_largest.species + 1}, {"diameter", st.g_largest.diameter},
+                         {"r_over_D", st.g_largest.r}, {"g", st.g_largest.g}}},
           {"force_free_small_fraction", small_grains > 0 ? st.x0(0) : 0.0}};
 }
 

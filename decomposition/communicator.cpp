@@ -170,6 +170,17 @@ void Communicator::exchange(const std::vector<std::byte>& send, const std::vecto
                 MPI_BYTE, as_comm(comm_));
 }
 
+std::vector<double> Communicator::allgather(const std::vector<double>& mine) const {
+  int n = as_count(mine.size());
+  std::vector<int> counts(size_), displ(size_);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, as_comm(comm_));
+  std::size_t total = 0;
+  for (int r = 0; r < size_; ++r) displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
+  std::vector<double> out(total);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, out.data(), counts.data(), displ.data(), MPI_DOUBLE, as_comm(comm_));
+  return out;
+}
+
 std::vector<std::byte> Communicator::gather(const std::vector<std::byte>& mine, int root) const {
   int n = as_count(mine.size());
   std::vector<int> counts(size_), displ(size_);

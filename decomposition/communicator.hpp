@@ -55,6 +55,8 @@ class Communicator {
   /// Exchange with counts known on both sides (the ghost refresh): recv must already have the right size.
   void exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
                 std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset) const;
+  /// Concatenation of every rank's values, in rank order, on every rank.
+  std::vector<double> allgather(const std::vector<double>& mine) const;
   /// Concatenation on `root` of every rank's bytes, in rank order (empty elsewhere).
   std::vector<std::byte> gather(const std::vector<std::byte>& mine, int root = 0) const;
 

@@ -28,6 +28,7 @@ class MpiDomain final : public engine::dem::Domain {
   double max(double value) override { return comm_.max(value); }
   double min(double value) override { return comm_.min(value); }
   bool any(bool value) override { return comm_.any(value); }
+  std::vector<double> allgather(const std::vector<double>& mine) override { return comm_.allgather(mine); }
   void broadcast(std::span<double> values) override { comm_.broadcast(values, 0); }
   int rank() const override { return comm_.rank(); }
   int ranks() const override { return comm_.size(); }

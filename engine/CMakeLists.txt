@@ -13,6 +13,7 @@ add_library(phistar_engine
   dem/contact_network.cpp
   dem/statistics.cpp
   dem/bond_order.cpp
+  dem/pair_correlation.cpp
   dem/dem_system.cpp)
 target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)

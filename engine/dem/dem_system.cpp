@@ -145,6 +145,7 @@ NetworkStatistics DemSystem::statistics(std::vector<double>* sensitivity) {
   const auto& t = options_.target_stress;
   NetworkStatistics st = network_statistics(p_, cell_, list_, options_.law, (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
   st.order = bond_order(p_, cell_, list_, *domain_);
+  st.g_largest = pair_correlation(p_, cell_, st.species - 1, *domain_);
   return st;
 }
 

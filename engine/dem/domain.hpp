@@ -41,6 +41,8 @@ class Domain {
   virtual double max(double value) = 0;
   virtual double min(double value) = 0;
   virtual bool any(bool value) = 0;
+  /// Concatenation of every rank's values, in rank order, on every rank.
+  virtual std::vector<double> allgather(const std::vector<double>& mine) = 0;
   /// Copies the first rank's values to every rank.
   virtual void broadcast(std::span<double> values) = 0;
 
@@ -60,6 +62,7 @@ class SerialDomain final : public Domain {
   double max(double value) override { return value; }
   double min(double value) override { return value; }
   bool any(bool value) override { return value; }
+  std::vector<double> allgather(const std::vector<double>& mine) override { return mine; }
   void broadcast(std::span<double>) override {}
   int rank() const override { return 0; }
   int ranks() const override { return 1; }

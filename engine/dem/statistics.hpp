@@ -14,6 +14,7 @@
 
 #include "dem/bond_order.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/pair_correlation.hpp"
 #include "dem/contact_network.hpp"
 #include "dem/dem_particles.hpp"
 #include "dem/domain.hpp"
@@ -42,6 +43,7 @@ struct NetworkStatistics {
   Eigen::Matrix3d fabric = Eigen::Matrix3d::Zero();  ///< ⟨n ⊗ n⟩ over force-carrying contacts
   std::vector<double> sensitivity_mean;     ///< per species: mean of Σ_l f_kl / P over its grains
   BondOrder order;                          ///< Q6, crystal-like grains (filled by DemSystem::statistics)
+  PairCorrelation g_largest;                ///< g(r) of the largest species with itself (idem)
 
   std::int64_t grains_total() const;
   std::int64_t rattlers_total() const;

@@ -97,6 +97,7 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     const DemParticles p = distributed(s, 0.96, cell, domain, list, 3.3);
     NetworkStatistics st = network_statistics(p, cell, list, law, 1.0, domain);
     st.order = bond_order(p, cell, list, domain);
+    st.g_largest = pair_correlation(p, cell, 1, domain);
     return st;
   };
   const NetworkStatistics ref = one(std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1}), Communicator::self());
@@ -118,5 +119,8 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     EXPECT_EQ(std::memcmp(&st.order.q6, &ref.order.q6, sizeof(double)), 0);
     EXPECT_EQ(st.order.bonds, ref.order.bonds);
     EXPECT_EQ(st.order.crystal_like, ref.order.crystal_like);
+    EXPECT_EQ(st.g_largest.counts, ref.g_largest.counts);
+    EXPECT_EQ(st.g_largest.g, ref.g_largest.g);
+    EXPECT_GT(st.g_largest.counts.size(), 50u);  // up to L/2 = 1.6 D here
   }
 }

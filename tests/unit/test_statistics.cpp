@@ -55,6 +55,14 @@ TEST(Statistics, FccCrystalUnderPressure) {
   EXPECT_NEAR(st.order.q6, 0.5745, 1e-3);  // Steinhardt's FCC value
   EXPECT_EQ(st.order.bonds, 6 * 108);
   EXPECT_EQ(st.order.crystal_like, 108);
+  // g(r) of FCC: 12 neighbours at d − h (bin 49 of 0.02 d), the next shell (6) at √2 d.
+  const auto& g = st.g_largest;
+  ASSERT_GT(g.counts.size(), 71u);
+  EXPECT_EQ(g.counts[49], 12 * 108);
+  std::int64_t inside = 0;
+  for (std::size_t k = 0; k < 70; ++k) inside += g.counts[k];
+  EXPECT_EQ(inside, 12 * 108);  // nothing else below 1.4 d
+  EXPECT_EQ(g.counts[70], 6 * 108);  // √2 (1 − h) = 1.41421…: bin 70
 }
 
 TEST(BondOrder, RandomPackingIsDisordered) {
