@@ -170,6 +170,9 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
                    {"rattler_fraction", rattler_fraction}, {"stress_error", c.stress_error},
                    {"max_unbalanced_force", c.max_force}};
   f.observables.merge(statistics_observables(stats));
+  f.observable_arrays["force_histogram"] = std::vector<double>(stats.histogram.begin(), stats.histogram.end());
+  f.observable_arrays["g_largest_r_over_D"] = stats.g_largest.r;
+  f.observable_arrays["g_largest"] = stats.g_largest.g;
   f.ranks = comm.size();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   nlohmann::ordered_json result = {

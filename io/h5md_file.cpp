@@ -202,6 +202,8 @@ void write_state_file(const std::string& path, const StateFile& f) {
       Handle obs = group(file, "observables");
       for (const auto& [name, value] : f.observables)
         write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, &value);
+      for (const auto& [name, values] : f.observable_arrays)
+        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()}, values.data());
     }
     {
       Handle par = group(file, "parameters");
@@ -253,7 +255,11 @@ StateFile read_state_file(const std::string& path) {
   for (hsize_t k = 0; k < info.nlinks; ++k) {
     char name[256];
     H5Lget_name_by_idx(obs, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
-    f.observables[name] = read_scalar<double>(file, std::string("/observables/") + name, H5T_NATIVE_DOUBLE, path);
+    const std::string at = std::string("/observables/") + name;
+    Handle set = open_dataset(file, at, path);
+    Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
+    if (H5Sget_simple_extent_type(space) == H5S_SCALAR) f.observables[name] = read_scalar<double>(file, at, H5T_NATIVE_DOUBLE, path);
+    else f.observable_arrays[name] = read_vector<double>(file, at, H5T_NATIVE_DOUBLE, 0, 1, path);
   }
   return f;
 }

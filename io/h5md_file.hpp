@@ -24,6 +24,8 @@ struct StateFile {
   std::vector<std::array<std::int64_t, 2>> contact_pairs;  ///< written when non-empty
   std::vector<double> contact_force;
   std::map<std::string, double> observables;
+  /// 1-D observables (final states: force_histogram, g_largest_r, g_largest), /observables/<name> [n].
+  std::map<std::string, std::vector<double>> observable_arrays;
   /// Extra per-grain values written as /particles/all/<name> [N] in the grains' order (final states:
   /// volume_sensitivity). Not read back by read_state_file.
   std::map<std::string, std::vector<double>> grain_values;

@@ -53,6 +53,25 @@ TEST(StateFile, RoundTripIsBitwise) {
   std::remove(path.c_str());
 }
 
+TEST(StateFile, FinalStateExtrasRoundTrip) {
+  io::StateFile f = sample_file();
+  f.edges = {f.state.box, f.state.box * 1.001, f.state.box * 0.999};  // a DEM cell is orthorhombic
+  f.observable_arrays["g_largest"] = {0.0, 1.5, 0.25};
+  f.grain_values["volume_sensitivity"] = std::vector<double>(f.state.size(), 4.5);
+  const std::string path = temp_path("final.h5");
+  io::write_state_file(path, f);
+  const io::StateFile g = io::read_state_file(path);
+  EXPECT_EQ(g.edges, f.edges);
+  EXPECT_EQ(g.observable_arrays, f.observable_arrays);
+  EXPECT_EQ(g.observables, f.observables);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_TRUE(exists(file, "/particles/all/volume_sensitivity"));
+  H5Fclose(file);
+  f.grain_values["volume_sensitivity"].pop_back();
+  EXPECT_THROW(io::write_state_file(path, f), std::runtime_error);  // one value per grain, or nothing
+  std::remove(path.c_str());
+}
+
 TEST(StateFile, H5mdLayout) {
   const std::string path = temp_path("layout.h5");
   io::write_state_file(path, sample_file());
