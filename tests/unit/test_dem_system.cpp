@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "dem/dem_system.hpp"
 #include "ls/placement.hpp"
@@ -40,4 +41,18 @@ TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
     EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
   }
+}
+
+TEST(DemSystem, ANonFiniteStateStopsTheRun) {
+  // A NaN must not be summed silently into the controller's stress: the exact sums refuse it.
+  HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+  fcc.velocity[17] = {std::nan(""), 0.0, 0.0};
+  DemOptions options;
+  options.initial_velocity_scale = 1.0;
+  EXPECT_THROW(
+      {
+        DemSystem dem(fcc, options);
+        for (int k = 0; k < 10; ++k) dem.step();
+      },
+      std::overflow_error);
 }
