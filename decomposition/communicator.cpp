@@ -62,16 +62,6 @@ Communicator Communicator::world() {
 
 Communicator Communicator::self() { return Communicator(reinterpret_cast<void*>(MPI_COMM_SELF), 0, 1); }
 
-Communicator Communicator::split(int colour) const {
-  // The new communicator lives until MPI_Finalize (phistar makes a handful per run).
-  MPI_Comm out;
-  MPI_Comm_split(as_comm(comm_), colour, rank_, &out);
-  int rank = 0, size = 1;
-  MPI_Comm_rank(out, &rank);
-  MPI_Comm_size(out, &size);
-  return Communicator(reinterpret_cast<void*>(out), rank, size);
-}
-
 void Communicator::barrier() const { MPI_Barrier(as_comm(comm_)); }
 
 void Communicator::abort(int code) const {

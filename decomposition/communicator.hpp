@@ -24,13 +24,11 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
 };
 
-/// MPI_COMM_WORLD, MPI_COMM_SELF or a split of one, with the collectives phistar uses.
+/// MPI_COMM_WORLD or MPI_COMM_SELF, with the collectives phistar uses.
 class Communicator {
  public:
   static Communicator world();
   static Communicator self();
-  /// Collective: ranks with the same colour form a new communicator, ordered by their rank here.
-  Communicator split(int colour) const;
   int rank() const { return rank_; }
   int size() const { return size_; }
   void barrier() const;

@@ -35,7 +35,6 @@ class MpiDomain final : public engine::dem::Domain {
 
   const Communicator& communicator() const { return comm_; }
   const Partition& partition() const { return *partition_; }
-  std::size_t ghosts_sent() const { return send_index_.size(); }
 
  private:
   template <typename Record, typename Pack, typename Unpack>
