@@ -99,7 +99,7 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
       if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
       io::check_writable((dir / "final.h5").string());
       resolved = job.to_toml();
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       status = kBadInput;
     }
@@ -174,6 +174,8 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
   f.observable_arrays["g_largest_r_over_D"] = stats.g_largest.r;
   f.observable_arrays["g_largest"] = stats.g_largest.g;
   f.ranks = comm.size();
+  for (int a = 0; a < 3; ++a)  // the cell's last strain rates: they enter the viscous forces (phistar stats)
+    f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   nlohmann::ordered_json result = {
       {"job", job.name},

@@ -14,7 +14,8 @@
 namespace phistar::app {
 
 nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st);
-/// z_ij, x0_i, F_ij, F2_ij, z_star, contacts, isostatic_excess, fabric_deviator_norm … as H5MD observables.
+/// z_ij, x0_i, F_ij, F2_ij, F_rms_over_mean_ij, contacts, isostatic_excess, fabric_deviator_norm, q6,
+/// crystal_like_fraction as H5MD observables (z* is written by the run as coordination_star).
 std::map<std::string, double> statistics_observables(const engine::dem::NetworkStatistics& st);
 void print_statistics(const engine::dem::NetworkStatistics& st);
 

@@ -23,6 +23,7 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   std::string job_text;
   std::int32_t status = 0;
   std::array<double, 3> edges{0, 0, 0};
+  std::array<double, 3> rate{0, 0, 0};
   if (root) {
     try {
       f = io::read_state_file(state_path);
@@ -31,6 +32,9 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
       job_text = f.job_text;
       options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
       edges = f.edges;
+      for (int a = 0; a < 3; ++a)
+        if (auto it = f.observables.find("strain_rate_" + std::to_string(a + 1)); it != f.observables.end()) rate[a] = it->second;
+      if (!json_path.empty()) io::check_writable(json_path);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       status = 2;
@@ -40,11 +44,13 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   if (status) return status;
   comm.broadcast(job_text);
   comm.broadcast(edges);
+  comm.broadcast(rate);
   if (!root) options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
   options.initial_velocity_scale = 1.0;  // the stored velocities as they are
   auto partition = std::make_shared<decomposition::RankGrid>(decomposition::RankGrid::dims_for(comm.size(), edges));
   decomposition::MpiDomain domain(comm, partition);
   engine::dem::DemSystem dem(f.state, options, domain, edges);
+  dem.set_strain_rate(rate);
   const engine::dem::NetworkStatistics st = dem.statistics();
   if (!root) return 0;
   std::printf("phistar stats: %s (%zu grains, Phi = %.6f, %d rank%s)\n", state_path.c_str(), dem.grains(),
@@ -61,7 +67,10 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
         return 2;
       }
     }
-    std::rename(tmp.c_str(), json_path.c_str());
+    if (std::rename(tmp.c_str(), json_path.c_str()) != 0) {
+      std::fprintf(stderr, "error: %s: cannot rename into place\n", json_path.c_str());
+      return 1;
+    }
     std::printf("  wrote       %s\n", json_path.c_str());
   }
   return 0;

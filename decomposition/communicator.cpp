@@ -14,18 +14,19 @@ namespace phistar::decomposition {
 namespace {
 MPI_Comm as_comm(void* c) { return reinterpret_cast<MPI_Comm>(c); }
 
+int as_count(std::size_t n) {
+  if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("MPI message above 2 GiB");
+  return static_cast<int>(n);
+}
+
 template <typename T>
 void broadcast_vector(std::vector<T>& v, MPI_Datatype type, int width, int root, MPI_Comm comm) {
   std::uint64_t n = v.size();
   MPI_Bcast(&n, 1, MPI_UINT64_T, root, comm);
   v.resize(n);
-  if (n > 0) MPI_Bcast(v.data(), static_cast<int>(n) * width, type, root, comm);
+  if (n > 0) MPI_Bcast(v.data(), as_count(n * static_cast<std::uint64_t>(width)), type, root, comm);
 }
 
-int as_count(std::size_t n) {
-  if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("MPI message above 2 GiB");
-  return static_cast<int>(n);
-}
 
 /// Offsets (size + 1) → MPI's int counts and displacements.
 void counts_of(const std::vector<std::size_t>& offset, std::vector<int>& count, std::vector<int>& displ) {

@@ -2,8 +2,9 @@
 /// The DEM stage's Domain on MPI: grains owned by position (a Partition), ghosts exchanged as byte records.
 /// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
 /// whose region is within the halo); refresh_ghosts() replays the plan with fresh positions and velocities.
-/// Cost per refresh: one MPI_Alltoallv of 48 bytes per ghost; per redistribute: two MPI_Alltoall(v) rounds
-/// plus a pass over the owned grains.
+/// Cost per refresh: one MPI_Alltoallv of 48 bytes per ghost; per redistribute: two exchanges (migration,
+/// ghosts), each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a pass over the owned grains.
+/// Counts are in bytes as int: one exchange is limited to 2 GiB (~26 M grains scattered from rank 0).
 #pragma once
 
 #include <memory>

@@ -52,7 +52,9 @@ std::array<int, 3> RankGrid::dims_for(int ranks, const Vec3& lengths) {
       // Cut planes along axis k: d_k − 1 (d_k if > 1, periodic: d_k planes), each of area V / L_k.
       auto planes = [](int d) { return d > 1 ? d : 0; };
       const double area = planes(a) / lengths[0] + planes(b) / lengths[1] + planes(c) / lengths[2];
-      if (area < best_area - 1e-12) best_area = area, best = {a, b, c};
+      const bool tie = std::abs(area - best_area) <= 1e-12 * area;
+      if ((area < best_area && !tie) || (tie && std::max({a, b, c}) < std::max({best[0], best[1], best[2]})))
+        best_area = area, best = {a, b, c};
     }
   }
   return best;

@@ -37,7 +37,8 @@ class RankGrid final : public Partition {
   explicit RankGrid(std::array<int, 3> dims);
   /// Cuts per axis: 0 = c_0 < c_1 < … < c_n = 1.
   explicit RankGrid(std::array<std::vector<double>, 3> cuts);
-  /// The grid of `ranks` with the least cut area in a cell of these lengths (ties: cut x first).
+  /// The grid of `ranks` with the least cut area in a cell of these lengths; among equal areas the most even
+  /// grid (smallest largest dimension: a cube on 4 ranks is cut 1×2×2, not 1×1×4), then the first found.
   static std::array<int, 3> dims_for(int ranks, const Vec3& lengths);
 
   int ranks() const override { return dims_[0] * dims_[1] * dims_[2]; }

@@ -275,7 +275,7 @@ void read_dem(const toml::table& root, Job& job) {
   const toml::node* tensile = s.take("tensile_viscous");
   const toml::node* stress = s.take("stress");
   const auto dt = s.number("time_step_fraction", 0.0, 0.2, true, false, "time step / small–small contact duration");
-  const auto skin = s.number("skin", 0.0, 5.0, true, false, "neighbour-list skin in d");
+  const auto skin = s.number("skin", 0.2, 5.0, false, false, "neighbour-list skin in d (≥ 0.2: the bond-order statistics use the lists)");
   const auto tau_c = s.number("relaxation_time", 0.0, 1e3, true, false, "pressure-controller time τ_c, in τ");
   const auto rate = s.number("max_strain_rate", 0.0, 1.0, true, false, "cap of |ε̇|, in 1/τ");
   const auto ftol = s.number("force_tolerance", 0.0, 1.0, true, false, "max net force on a non-rattler / (P⟨d⟩²)");

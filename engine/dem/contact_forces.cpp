@@ -81,9 +81,9 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   for (std::size_t q = list.pair_begin(p.owned); q < n_pairs; ++q)  // ghost a: a's owner counts the sums
     touching += pair<Model, Tensile>(p, L, rate, E, zeta, list.pair_a(q), list.pair_b(q), pair_force[q], nullptr);
   sums.contacts = touching;
-  // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b; apart pairs add 0, and
-  // the list is the same on every decomposition, so the sequence of additions is too). No branch: the side
-  // is a factor ±1, an exact multiplication.
+  // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
+  // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid
+  // order, whatever the list holds beyond them. No branch: the side is a factor ±1, an exact multiplication.
   for (std::size_t i = 0; i < p.owned; ++i) {
     double fx = 0.0, fy = 0.0, fz = 0.0;
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {

@@ -37,8 +37,9 @@ struct GrainSums {
   Eigen::Vector3d stiffness(double volume) const;
 };
 
-/// Normal force of the touching pair (i, j) with separation l = dist·n (from i to j, dist < r_i + r_j): the one
-/// place that turns geometry and velocities into a contact force.
+/// Normal force of the touching pair (i, j) with separation l = dist·n (from i to j, dist < r_i + r_j, n = l·(1/dist)),
+/// for outputs and statistics: the same operations, in the same order, as the specialised kernel of
+/// compute_contact_forces (contact_forces.cpp), so both give the same bits — change them together.
 inline double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::size_t i,
                          std::size_t j, const Vec3& l, const Vec3& n, double dist) {
   const double contact = p.radius[i] + p.radius[j];

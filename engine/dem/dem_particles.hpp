@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-/// Grains of the DEM stage, structure of arrays: owned grains first, ghosts (periodic or remote images, filled by
-/// decomposition/) after. A grain is named by its 64-bit global id forever; its local index is unstable.
+/// Grains of the DEM stage, structure of arrays: owned grains first, ghosts (copies of other ranks' grains, filled
+/// by the Domain; never periodic images, see domain.hpp) after. A grain is named by its 64-bit global id forever; its local index is unstable.
 /// Positions are reduced coordinates in the PeriodicCell; velocities u are peculiar (relative to the affine
 /// motion of the deforming cell), in real units.
 #pragma once
@@ -20,6 +20,7 @@ struct GrainRecord {
   double radius, mass;
   std::int64_t gid;
   std::int32_t species;
+  std::int32_t unused = 0;  ///< explicit padding, so that no uninitialised byte goes over MPI
 };
 
 struct DemParticles {
@@ -32,7 +33,7 @@ struct DemParticles {
   std::size_t owned = 0;  ///< grains [0, owned) are owned, the rest ghosts
 
   std::size_t size() const { return s.size(); }
-  GrainRecord record(std::size_t i) const { return {s[i], u[i], radius[i], mass[i], gid[i], species[i]}; }
+  GrainRecord record(std::size_t i) const { return {s[i], u[i], radius[i], mass[i], gid[i], species[i], 0}; }
   /// Appends a grain (force zeroed); the caller keeps `owned` right.
   void append(const GrainRecord& g);
   /// Keeps the grains for which keep(i) is true, in order, among the owned ones, and drops every ghost.

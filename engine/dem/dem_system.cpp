@@ -44,12 +44,10 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
   if (grains_ == 0) throw std::invalid_argument("DEM stage: the seeded state has no grains");
   solid_volume_ = from_fixed(sums[0]);
   mean_diameter_ = from_fixed(sums[1]) / static_cast<double>(grains_);
-  halo_ = 2.0 * r_max + options_.skin;  // the longest neighbour cutoff
-  // Ghosts are copies, not periodic images (domain.hpp): each pair needs a unique minimum image.
-  for (double L : cell_.length)
-    if (2.0 * halo_ >= L)
-      throw std::invalid_argument("DEM stage: cell length " + std::to_string(L) + " is below twice the neighbour cutoff " +
-                                  std::to_string(halo_) + " (2 d_max + skin): use more grains");
+  max_radius_ = r_max;
+  // The longest neighbour cutoff, padded by 1e−12 relative so that the ghost test (reduced coordinates) and the
+  // list test (real distances), which round differently, can never disagree on a pair at the cutoff.
+  halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
   // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
   const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
   double k = options_.law.stiffness;
@@ -63,8 +61,14 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
 double DemSystem::packing_fraction() const { return solid_volume_ / cell_.volume(); }
 
 void DemSystem::redistribute() {
+  // Ghosts are copies, not periodic images (domain.hpp): each pair needs a unique minimum image. The same test
+  // on every rank (global halo, same cell), so all ranks stop together.
+  for (double L : cell_.length)
+    if (2.0 * halo_ >= L)
+      throw std::invalid_argument("DEM stage: cell length " + std::to_string(L) + " is below twice the neighbour cutoff " +
+                                  std::to_string(halo_) + " (2 d_max + skin): use more grains");
   domain_->redistribute(p_, cell_, halo_);
-  list_.build(p_, cell_);
+  list_.build(p_, cell_, max_radius_);
 }
 
 void DemSystem::compute_forces() {
@@ -159,7 +163,8 @@ std::vector<ContactRecord> DemSystem::contacts() {
       const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
       const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
       if (dist >= p_.radius[i] + p_.radius[j]) continue;
-      const Vec3 n{l[0] / dist, l[1] / dist, l[2] / dist};
+      const double inv = 1.0 / dist;  // n as the force kernel computes it, so that the forces agree to the bit
+      const Vec3 n{l[0] * inv, l[1] * inv, l[2] * inv};
       out.push_back({p_.gid[i], p_.gid[j], pair_force(p_, cell_, options_.law, i, j, l, n, dist)});
     }
   std::sort(out.begin(), out.end(), [](const ContactRecord& x, const ContactRecord& y) {

@@ -109,6 +109,8 @@ class DemSystem {
   Domain& domain() { return *domain_; }
   /// Holds the cell still (strain rates 0) from the next step on, or hands it back to the controller.
   void fix_cell(bool fixed) { cell_fixed_ = fixed; }
+  /// Sets the cell's strain rates (a saved state's, for its viscous forces); the next step recomputes them.
+  void set_strain_rate(const Vec3& rate) { cell_.strain_rate = rate; }
 
  private:
   void compute_forces();
@@ -124,7 +126,7 @@ class DemSystem {
   NeighbourList list_;
   GrainSums sums_;
   Eigen::Matrix3d stress_ = Eigen::Matrix3d::Zero();
-  double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0, halo_ = 0.0;
+  double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0, halo_ = 0.0, max_radius_ = 0.0;
   std::size_t grains_ = 0;
   bool cell_fixed_ = false;
   std::uint64_t steps_ = 0;

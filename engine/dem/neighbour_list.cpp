@@ -9,7 +9,7 @@
 
 namespace phistar::engine::dem {
 
-void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell) {
+void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, double max_radius) {
   const std::size_t n = p.size();
   // One bin grid per species, bins ≥ (species diameter + skin) in every direction.
   std::map<std::int32_t, double> species_radius;
@@ -29,6 +29,7 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell) {
     grids.emplace(sp, std::move(g));
     max_radius_ = std::max(max_radius_, r);
   }
+  max_radius_ = std::max(max_radius_, max_radius);
   // Ghosts are copies, not images (domain.hpp): every listed pair must have a unique minimum image.
   for (int k = 0; k < 3; ++k)
     if (2.0 * (2.0 * max_radius_ + skin_) >= cell.length[k])

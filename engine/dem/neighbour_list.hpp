@@ -24,8 +24,10 @@ class NeighbourList {
  public:
   explicit NeighbourList(double skin) : skin_(skin) {}
 
-  /// Lists, for each owned grain, every grain (owned or ghost) within cutoff.
-  void build(const DemParticles& p, const PeriodicCell& cell);
+  /// Lists, for each owned grain, every grain (owned or ghost) within cutoff. `max_radius` is the largest radius
+  /// of the whole system (all ranks: the staleness test and the cell-size check must be the same everywhere);
+  /// 0 takes the largest radius held here (one process).
+  void build(const DemParticles& p, const PeriodicCell& cell, double max_radius = 0.0);
   /// True when motion or cell deformation since build() may have made the lists incomplete.
   bool stale(const DemParticles& p, const PeriodicCell& cell) const;
 

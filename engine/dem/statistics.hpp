@@ -3,7 +3,9 @@
 /// sums per rank reduced through the Domain: counts are exact integers, force moments and tensors are
 /// fixed-point sums (each pair counted once, by the owner of its lower-gid grain), so the results are the same
 /// bits for any number of ranks. Species are numbered from 0 (smallest) here; outputs label them 1, 2, … .
-/// Force-carrying contacts are touching pairs between two non-rattlers (contact_network.hpp).
+/// Force-carrying contacts are touching pairs between two non-rattlers (contact_network.hpp). At equilibrium
+/// their forces are ≥ 0 (velocities vanish); before it, the tensile viscous term can make one negative: it is
+/// still counted, and falls in the histogram's first bin.
 /// Collective.
 #pragma once
 

@@ -40,7 +40,7 @@ run() {  # $1 ranks, $2 job, $3 outdir
 }
 rc=$(run 1 "$work/grid.toml" "$work/r1")
 check "1 rank runs to the cap (exit 3)" "[ $rc -eq 3 ]"
-datasets="/particles/all/position /particles/all/velocity /particles/all/box/edges /contacts/pairs /contacts/normal_force /observables/packing_fraction"
+datasets="/particles/all/position /particles/all/velocity /particles/all/box/edges /particles/all/volume_sensitivity /contacts/pairs /contacts/normal_force /observables"
 for case in "2 grid" "3 grid" "4 grid" "3 metis"; do
   set -- $case
   rc=$(run "$1" "$work/$2.toml" "$work/r$1$2")
