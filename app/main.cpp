@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "communicator.hpp"
@@ -30,7 +31,12 @@ int main(int argc, char** argv) {
   auto* run = cli.add_subcommand("run", "seed, then DEM compaction to equilibrium; write OUTDIR/sample-KKKK/{final.h5,result.json}");
   run->add_option("job", job, "job file (TOML) with a [dem] table")->required();
   run->add_option("-o,--output", outdir, "output directory")->required();
-  run->add_option("--sample", sample, "sample index k: the random stream of the job seed")->default_val(0);
+  std::optional<std::uint64_t> only_sample;
+  std::optional<std::int64_t> samples;
+  auto* one = run->add_option("--sample", only_sample, "run only sample k (random stream k of the job seed)");
+  run->add_option("--samples", samples, "number of samples M of the series (default: the job's [series] samples)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(one);
 
   std::string state, stats_json;
   auto* stats = cli.add_subcommand("stats", "contact-network statistics of a saved final state (any number of MPI ranks)");
@@ -50,7 +56,7 @@ int main(int argc, char** argv) {
   if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
     try {
-      return *run ? phistar::app::run_command(job, outdir, sample) : phistar::app::stats_command(state, stats_json);
+      return *run ? phistar::app::run_command(job, outdir, only_sample, samples) : phistar::app::stats_command(state, stats_json);
     } catch (const std::exception& e) {
       // Past the point where ranks agree on errors: one rank's failure would leave the others waiting.
       std::fprintf(stderr, "error (rank %d): %s\n", phistar::decomposition::Communicator::world().rank(), e.what());

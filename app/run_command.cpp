@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <vector>
 #include <span>
 #include <cstdio>
 #include <cstdlib>
@@ -76,38 +78,14 @@ int shared_status(const decomposition::Communicator& comm, int status) {
   comm.broadcast(std::span<std::int32_t>(&s, 1));
   return s;
 }
-}  // namespace
 
-int run_command(const std::string& job_path, const std::string& outdir, std::uint64_t sample) {
+/// One sample: seeding (rank 0), scatter, DEM to equilibrium, statistics, outputs in `dir` (rank 0). Collective.
+/// Returns 0 (equilibrated), 3 (time cap), 2 (bad input) or 1; `result` (rank 0) is what result.json holds.
+int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const fs::path& dir, std::uint64_t sample,
+               const decomposition::Communicator& comm, nlohmann::ordered_json& result) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const auto comm = decomposition::Communicator::world();
   const bool root = comm.rank() == 0;
-  io::Job job;
-  engine::dem::DemOptions options;
-  char name[32];
-  std::snprintf(name, sizeof name, "sample-%04llu", static_cast<unsigned long long>(sample));
-  const fs::path dir = fs::path(outdir) / name;
-  // Rank 0 validates the job and the output directory, then hands every rank the resolved job.
-  std::string resolved;
   int status = 0;
-  if (root) {
-    try {
-      job = io::load_job(job_path);
-      options = job.dem_options();
-      std::error_code ec;
-      fs::create_directories(dir, ec);
-      if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
-      io::check_writable((dir / "final.h5").string());
-      resolved = job.to_toml();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      status = kBadInput;
-    }
-  }
-  if ((status = shared_status(comm, status)) != 0) return status;
-  comm.broadcast(resolved);
-  if (!root) job = io::parse_job(resolved, job_path), options = job.dem_options();
-
   // The serial LS stage on rank 0.
   engine::SeedReport seed;
   if (root) {
@@ -177,7 +155,7 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
   for (int a = 0; a < 3; ++a)  // the cell's last strain rates: they enter the viscous forces (phistar stats)
     f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  nlohmann::ordered_json result = {
+  result = {
       {"job", job.name},
       {"sample", sample},
       {"phi_star", dem.packing_fraction()},
@@ -211,6 +189,149 @@ int run_command(const std::string& job_path, const std::string& outdir, std::uin
               static_cast<unsigned long long>(dem.steps()), wall);
   std::printf("  wrote       %s, %s\n", (dir / "final.h5").c_str(), (dir / "result.json").c_str());
   return c.equilibrated ? 0 : kNotEquilibrated;
+}
+
+/// A sample whose outputs are complete and consistent: result.json parses, names the sample, holds Φ* and the
+/// statistics, and final.h5 reads back with the same Φ*. Anything else is redone.
+bool finished(const fs::path& dir, std::uint64_t sample, nlohmann::ordered_json& result) {
+  try {
+    std::ifstream in(dir / "result.json");
+    if (!in) return false;
+    result = nlohmann::ordered_json::parse(in);
+    if (result.at("sample").get<std::uint64_t>() != sample || !result.contains("statistics")) return false;
+    const io::StateFile f = io::read_state_file((dir / "final.h5").string());
+    return f.observables.at("packing_fraction") == result.at("phi_star").get<double>();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+/// series.csv: one row per sample, then the mean and the sample standard deviation of every number.
+std::string series_csv(const std::vector<nlohmann::ordered_json>& results) {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  for (const auto& r : results) {
+    const auto& st = r.at("statistics");
+    std::vector<std::pair<std::string, double>> row = {{"phi_star", r.at("phi_star")}, {"z_star", st.at("z_star")},
+                                                       {"rattler_fraction", r.at("rattler_fraction")}};
+    for (const char* group : {"x0", "z", "F", "F2", "F_rms_over_mean"})
+      for (const auto& [k, v] : st.at(group).items()) row.emplace_back(std::string(group) + "_" + k, v.get<double>());
+    row.emplace_back("q6", st.at("q6"));
+    row.emplace_back("crystal_like_fraction", st.at("crystal_like_fraction"));
+    row.emplace_back("collisions_per_grain", r.at("seed").at("collisions_per_grain"));
+    row.emplace_back("steps", r.at("steps"));
+    row.emplace_back("tau", r.at("tau"));
+    row.emplace_back("wall_seconds", r.at("wall_seconds"));
+    if (names.empty())
+      for (const auto& [k, v] : row) names.push_back(k);
+    std::vector<double> values;
+    for (const auto& [k, v] : row) values.push_back(v);
+    rows.push_back(values);
+  }
+  std::string out = "sample,equilibrated";
+  for (const auto& n : names) out += "," + n;
+  out += "\n";
+  char buf[64];
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    out += std::to_string(results[k].at("sample").get<std::uint64_t>()) + "," +
+           (results[k].at("equilibrated").get<bool>() ? "true" : "false");
+    for (double v : rows[k]) std::snprintf(buf, sizeof buf, ",%.17g", v), out += buf;
+    out += "\n";
+  }
+  const std::size_t m = rows.size();
+  std::vector<double> mean(names.size(), 0.0), sd(names.size(), 0.0);
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    for (const auto& r : rows) mean[c] += r[c] / static_cast<double>(m);
+    for (const auto& r : rows) sd[c] += (r[c] - mean[c]) * (r[c] - mean[c]);
+    sd[c] = m > 1 ? std::sqrt(sd[c] / static_cast<double>(m - 1)) : 0.0;
+  }
+  out += "mean,";
+  for (double v : mean) std::snprintf(buf, sizeof buf, ",%.17g", v), out += buf;
+  out += "\nstd,";
+  for (double v : sd) std::snprintf(buf, sizeof buf, ",%.17g", v), out += buf;
+  return out + "\n";
+}
+}  // namespace
+
+int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
+                std::optional<std::int64_t> samples_override) {
+  const auto comm = decomposition::Communicator::world();
+  const bool root = comm.rank() == 0;
+  io::Job job;
+  engine::dem::DemOptions options;
+  // Rank 0 validates the job, then hands every rank the resolved job.
+  std::string resolved;
+  int status = 0;
+  if (root) {
+    try {
+      job = io::load_job(job_path);
+      options = job.dem_options();
+      resolved = job.to_toml();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      status = kBadInput;
+    }
+  }
+  if ((status = shared_status(comm, status)) != 0) return status;
+  comm.broadcast(resolved);
+  if (!root) job = io::parse_job(resolved, job_path), options = job.dem_options();
+
+  std::vector<std::uint64_t> list;
+  if (only_sample) list.push_back(*only_sample);
+  else
+    for (std::int64_t k = 0; k < samples_override.value_or(job.series.samples); ++k) list.push_back(static_cast<std::uint64_t>(k));
+  std::vector<nlohmann::ordered_json> results;
+  bool all_equilibrated = true;
+  for (const std::uint64_t k : list) {
+    char name[32];
+    std::snprintf(name, sizeof name, "sample-%04llu", static_cast<unsigned long long>(k));
+    const fs::path dir = fs::path(outdir) / name;
+    nlohmann::ordered_json result;
+    std::int32_t done = 0;
+    status = 0;
+    if (root) {
+      done = finished(dir, k, result);
+      if (done)
+        std::printf("phistar run: %s sample %llu finished before (Phi* = %.6f): kept\n", job.name.c_str(),
+                    static_cast<unsigned long long>(k), result.at("phi_star").get<double>());
+      else {
+        try {
+          std::error_code ec;
+          fs::create_directories(dir, ec);
+          if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
+          io::check_writable((dir / "final.h5").string());
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "error: %s\n", e.what());
+          status = kBadInput;
+        }
+      }
+    }
+    comm.broadcast(std::span<std::int32_t>(&done, 1));
+    if ((status = shared_status(comm, status)) != 0) return status;
+    if (!done) {
+      status = shared_status(comm, run_sample(job, options, dir, k, comm, result));  // rank 0's (it writes)
+      if (status != 0 && status != kNotEquilibrated) return status;
+    }
+    if (root) all_equilibrated = all_equilibrated && result.at("equilibrated").get<bool>();
+    results.push_back(std::move(result));
+  }
+  if (root && !only_sample) {
+    try {
+      write_text_atomically(fs::path(outdir) / "series.csv", series_csv(results));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 1;
+    }
+    double mean = 0.0, var = 0.0;
+    for (const auto& r : results) mean += r.at("phi_star").get<double>() / static_cast<double>(results.size());
+    for (const auto& r : results) var += std::pow(r.at("phi_star").get<double>() - mean, 2);
+    std::printf("phistar run: %s, %zu sample%s: <Phi*> = %.6f, std %.6f; wrote %s\n", job.name.c_str(), results.size(),
+                results.size() > 1 ? "s" : "", mean, results.size() > 1 ? std::sqrt(var / (results.size() - 1)) : 0.0,
+                (fs::path(outdir) / "series.csv").c_str());
+  }
+  std::int32_t eq = all_equilibrated;
+  comm.broadcast(std::span<std::int32_t>(&eq, 1));
+  return eq ? 0 : kNotEquilibrated;
 }
 
 }  // namespace phistar::app

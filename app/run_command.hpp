@@ -6,12 +6,17 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace phistar::app {
 
-/// Exit status: 0 equilibrated; 3 stopped at the time cap without equilibrium (outputs written, marked so);
-/// 2 bad input; 1 other failure.
-int run_command(const std::string& job_path, const std::string& outdir, std::uint64_t sample);
+/// Runs sample `only_sample`, or the series k = 0 … M−1 (M from `samples`, else the job's [series] samples) and
+/// writes OUTDIR/series.csv (a row per sample, then mean and standard deviation). Samples whose outputs are
+/// complete and consistent are kept, not redone, so an interrupted series resumes losing at most the sample in
+/// flight. Exit status: 0 all equilibrated; 3 some stopped at the time cap without equilibrium (outputs written,
+/// marked so); 2 bad input; 1 other failure.
+int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
+                std::optional<std::int64_t> samples);
 
 }  // namespace phistar::app

@@ -322,6 +322,14 @@ void read_dem(const toml::table& root, Job& job) {
     s.fail("max_time", s.take("max_time"), "must exceed phi_drift_window = " + fmt(o.phi_drift_window) + " τ");
 }
 
+void read_series(const toml::table& root, Job& job) {
+  Section s = section(root, "series", job);
+  if (!s.present()) return;
+  const auto m = s.integer("samples", 1, 1000000, "number of independent samples M");
+  s.reject_unknown();
+  if (m) job.series.samples = *m;
+}
+
 }  // namespace
 
 engine::dem::DemOptions Job::dem_options() const {
@@ -357,11 +365,13 @@ Job parse_job(const std::string& text, const std::string& name) {
   read_placement(root, job);
   read_agitation(root, job);
   read_dem(root, job);
+  read_series(root, job);
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
-    if (key == "job" || key == "system" || key == "placement" || key == "agitation" || key == "dem") continue;
+    if (key == "job" || key == "system" || key == "placement" || key == "agitation" || key == "dem" || key == "series")
+      continue;
     throw JobError(name, static_cast<long>(k.source().begin.line), key, render(v),
-                   "unknown table (allowed: [job], [system], [placement], [agitation], [dem])");
+                   "unknown table (allowed: [job], [system], [placement], [agitation], [dem], [series])");
   }
   return job;
 }
@@ -457,6 +467,7 @@ std::string Job::to_toml() const {
                                    {"progress_interval", dem.progress_interval},
                                    {"partition", dem.partition}});
   }
+  root.insert("series", toml::table{{"samples", series.samples}});
   std::ostringstream out;
   out << toml::toml_formatter(root);
   return out.str() + "\n";

@@ -56,6 +56,11 @@ struct DemSection {
   std::string partition = "grid";
 };
 
+/// [series]: how many independent samples `phistar run` makes of the job (sample k uses random stream k).
+struct SeriesSection {
+  std::int64_t samples = 1;  ///< M
+};
+
 struct Job {
   std::string file;  ///< path as given (for messages)
   std::string name;
@@ -66,6 +71,7 @@ struct Job {
   AgitationSection agitation;
   bool has_dem = false;
   DemSection dem;
+  SeriesSection series;
   std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing
 
   /// Source line of a key (its table's line, or 1 when neither is known).

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Series runs end to end: `phistar run --samples M` writes M samples and series.csv (rows, mean, std); a rerun
+# keeps finished samples; a corrupted sample is redone bit for bit; a series killed (SIGKILL) in the middle of a
+# sample resumes and ends with the same results as an uninterrupted one.
+set -u
+phistar=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+
+cat > "$work/job.toml" <<'JOB'
+[job]
+seed = 5
+[system]
+n = 256
+[placement]
+phi = 0.05
+[agitation]
+phi = 0.58
+growth_rate = 0.05
+[dem]
+max_time = 15
+progress_interval = 5
+[series]
+samples = 3
+JOB
+columns() { cut -d, -f1-3 "$1"; }  # sample, equilibrated, phi_star (wall times differ between runs)
+
+"$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log"; rc=$?
+check "a series of 3 runs to the cap (exit 3)" "[ $rc -eq 3 ]"
+check "series.csv: header, 3 rows, mean, std" "[ \$(wc -l < '$work/a/series.csv') -eq 6 ] && grep -q '^mean,' '$work/a/series.csv' && grep -q '^std,' '$work/a/series.csv'"
+check "series.csv has the statistics" "head -1 '$work/a/series.csv' | grep -q 'z_star.*F_11.*q6.*collisions_per_grain.*steps'"
+cp "$work/a/series.csv" "$work/first.csv"
+"$phistar" run "$work/job.toml" -o "$work/a" > "$work/a2.log"
+check "a rerun keeps every finished sample" "[ \$(grep -c 'finished before' '$work/a2.log') -eq 3 ]"
+check "the rerun writes the same series.csv" "cmp -s '$work/first.csv' '$work/a/series.csv'"
+cp "$work/a/sample-0001/final.h5" "$work/kept.h5"
+echo '{"truncated": ' > "$work/a/sample-0001/result.json"
+"$phistar" run "$work/job.toml" -o "$work/a" > "$work/a3.log"
+check "a corrupted sample is redone, the others kept" "[ \$(grep -c 'finished before' '$work/a3.log') -eq 2 ] && grep -q '(sample 1,' '$work/a3.log'"
+check "the redone sample is bitwise the same" "h5diff '$work/kept.h5' '$work/a/sample-0001/final.h5' /particles/all/position /particles/all/position > /dev/null"
+"$phistar" run "$work/job.toml" -o "$work/a" --sample 1 --samples 2 2> "$work/err.txt"; rc=$?
+check "--sample and --samples together exit 2" "[ $rc -eq 2 ]"
+
+# Kill in the middle of sample 1, then resume.
+"$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do
+  [ -s "$work/b/sample-0000/result.json" ] && grep -q '(sample 1,' "$work/b.log" && break
+  sleep 0.1
+done
+sleep 0.3
+kill -9 $pid 2> /dev/null
+wait $pid 2> /dev/null
+check "the kill landed inside sample 1" "[ ! -e '$work/b/sample-0001/result.json' ] && [ ! -e '$work/b/series.csv' ]"
+"$phistar" run "$work/job.toml" -o "$work/b" > "$work/b2.log"
+check "the resumed series keeps sample 0 and redoes 1 and 2" "[ \$(grep -c 'finished before' '$work/b2.log') -eq 1 ]"
+check "interrupted + resumed = uninterrupted" "diff <(columns '$work/a/series.csv' | head -4) <(columns '$work/b/series.csv' | head -4)"
+exit $fail
