@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "job.hpp"
@@ -130,4 +131,23 @@ growth_rate = 0.05
   EXPECT_EQ(j.system.composition.species[0].count, 300);
   EXPECT_EQ(j.system.composition.species[1].diameter, 3.0);
   EXPECT_EQ(io::parse_job(j.to_toml(), "again.toml").to_toml(), j.to_toml());
+}
+
+TEST(Job, EveryPaperJobParsesWithItsSeriesSize) {
+  // M of PROTOCOL.md §7 Table 1 for the series written so far.
+  const std::map<std::string, std::int64_t> table1 = {{"A00", 5}, {"A01", 5}, {"C00", 10}, {"C01", 8}, {"B10", 5},
+                                                      {"B11", 5}, {"C10", 10}, {"C11", 10}, {"D10", 20}, {"B20", 5},
+                                                      {"B21", 3}, {"C20", 10}, {"D20", 20}, {"D21", 20}, {"E20", 40}};
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(source_dir() / "jobs/paper")) {
+    if (entry.path().extension() != ".toml") continue;
+    const io::Job job = io::load_job(entry.path().string());
+    ASSERT_TRUE(job.has_dem) << entry.path();
+    ASSERT_TRUE(table1.count(job.name)) << entry.path() << " is not a Table 1 series";
+    EXPECT_EQ(job.series.samples, table1.at(job.name)) << entry.path();
+    const io::Job again = io::parse_job(job.to_toml(), "resolved");
+    EXPECT_EQ(again.to_toml(), job.to_toml());
+    ++files;
+  }
+  EXPECT_GE(files, 4);
 }
