@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   run->add_option("--samples", samples, "number of samples M of the series (default: the job's [series] samples)")
       ->check(CLI::PositiveNumber)
       ->excludes(one);
+  std::optional<int> ranks_per_sample;
+  run->add_option("--ranks-per-sample", ranks_per_sample,
+                  "ensemble mode: groups of R ranks run different samples at once (R divides the rank count)");
 
   std::string state, stats_json;
   auto* stats = cli.add_subcommand("stats", "contact-network statistics of a saved final state (any number of MPI ranks)");
@@ -56,7 +59,7 @@ int main(int argc, char** argv) {
   if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
     try {
-      return *run ? phistar::app::run_command(job, outdir, only_sample, samples) : phistar::app::stats_command(state, stats_json);
+      return *run ? phistar::app::run_command(job, outdir, only_sample, samples, ranks_per_sample) : phistar::app::stats_command(state, stats_json);
     } catch (const std::exception& e) {
       // Past the point where ranks agree on errors: one rank's failure would leave the others waiting.
       std::fprintf(stderr, "error (rank %d): %s\n", phistar::decomposition::Communicator::world().rank(), e.what());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <vector>
 #include <span>
 #include <cstdio>
@@ -254,16 +255,20 @@ std::string series_csv(const std::vector<nlohmann::ordered_json>& results) {
 }  // namespace
 
 int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
-                std::optional<std::int64_t> samples_override) {
-  const auto comm = decomposition::Communicator::world();
-  const bool root = comm.rank() == 0;
+                std::optional<std::int64_t> samples_override, std::optional<int> ranks_per_sample) {
+  const auto world = decomposition::Communicator::world();
+  const bool world_root = world.rank() == 0;
   io::Job job;
   engine::dem::DemOptions options;
   // Rank 0 validates the job, then hands every rank the resolved job.
   std::string resolved;
   int status = 0;
-  if (root) {
+  const int per_sample = ranks_per_sample.value_or(world.size());
+  if (world_root) {
     try {
+      if (per_sample < 1 || world.size() % per_sample != 0)
+        throw std::runtime_error("--ranks-per-sample " + std::to_string(per_sample) + " must divide the " +
+                                 std::to_string(world.size()) + " ranks of the run");
       job = io::load_job(job_path);
       options = job.dem_options();
       resolved = job.to_toml();
@@ -272,17 +277,23 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
       status = kBadInput;
     }
   }
-  if ((status = shared_status(comm, status)) != 0) return status;
-  comm.broadcast(resolved);
-  if (!root) job = io::parse_job(resolved, job_path), options = job.dem_options();
+  if ((status = shared_status(world, status)) != 0) return status;
+  world.broadcast(resolved);
+  if (!world_root) job = io::parse_job(resolved, job_path), options = job.dem_options();
 
+  // Ensemble mode: the ranks form groups of `per_sample`, each running every groups-th sample of the list.
+  const int groups = world.size() / per_sample, group = world.rank() / per_sample;
+  const decomposition::Communicator comm = groups == 1 ? world : world.split(group);
+  const bool root = comm.rank() == 0;
   std::vector<std::uint64_t> list;
   if (only_sample) list.push_back(*only_sample);
   else
     for (std::int64_t k = 0; k < samples_override.value_or(job.series.samples); ++k) list.push_back(static_cast<std::uint64_t>(k));
-  std::vector<nlohmann::ordered_json> results;
-  bool all_equilibrated = true;
-  for (const std::uint64_t k : list) {
+  std::string mine;  // this group's results, one JSON document per line (group root)
+  int failure = 0;
+  for (std::size_t at = 0; at < list.size() && failure == 0; ++at) {
+    if (static_cast<int>(at % groups) != group) continue;
+    const std::uint64_t k = list[at];
     char name[32];
     std::snprintf(name, sizeof name, "sample-%04llu", static_cast<unsigned long long>(k));
     const fs::path dir = fs::path(outdir) / name;
@@ -307,31 +318,53 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
       }
     }
     comm.broadcast(std::span<std::int32_t>(&done, 1));
-    if ((status = shared_status(comm, status)) != 0) return status;
+    if ((status = shared_status(comm, status)) != 0) {
+      failure = status;
+      break;
+    }
     if (!done) {
       status = shared_status(comm, run_sample(job, options, dir, k, comm, result));  // rank 0's (it writes)
-      if (status != 0 && status != kNotEquilibrated) return status;
+      if (status != 0 && status != kNotEquilibrated) {
+        failure = status;
+        break;
+      }
     }
-    if (root) all_equilibrated = all_equilibrated && result.at("equilibrated").get<bool>();
-    results.push_back(std::move(result));
+    if (root) mine += result.dump() + "\n";
   }
-  if (root && !only_sample) {
-    try {
-      write_text_atomically(fs::path(outdir) / "series.csv", series_csv(results));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return 1;
+  // Every group reaches this point: the worst failure wins, then rank 0 collects the results.
+  failure = static_cast<int>(world.max(static_cast<double>(failure)));
+  if (failure) return failure;
+  const auto gathered = world.gather(std::vector<std::byte>(reinterpret_cast<const std::byte*>(mine.data()),
+                                                            reinterpret_cast<const std::byte*>(mine.data()) + mine.size()));
+  std::int32_t eq = 1;
+  if (world_root) {
+    std::vector<nlohmann::ordered_json> results;
+    std::istringstream lines(std::string(reinterpret_cast<const char*>(gathered.data()), gathered.size()));
+    for (std::string line; std::getline(lines, line);) results.push_back(nlohmann::ordered_json::parse(line));
+    std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) {
+      return a.at("sample").template get<std::uint64_t>() < b.at("sample").template get<std::uint64_t>();
+    });
+    for (const auto& r : results) eq = eq && r.at("equilibrated").get<bool>();
+    if (!only_sample) {
+      try {
+        write_text_atomically(fs::path(outdir) / "series.csv", series_csv(results));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        eq = -1;
+      }
+      double mean = 0.0, var = 0.0;
+      for (const auto& r : results) mean += r.at("phi_star").get<double>() / static_cast<double>(results.size());
+      for (const auto& r : results) var += std::pow(r.at("phi_star").get<double>() - mean, 2);
+      if (eq >= 0)
+        std::printf("phistar run: %s, %zu sample%s (%d group%s of %d rank%s): <Phi*> = %.6f, std %.6f; wrote %s\n",
+                    job.name.c_str(), results.size(), results.size() > 1 ? "s" : "", groups, groups > 1 ? "s" : "",
+                    per_sample, per_sample > 1 ? "s" : "", mean,
+                    results.size() > 1 ? std::sqrt(var / static_cast<double>(results.size() - 1)) : 0.0,
+                    (fs::path(outdir) / "series.csv").c_str());
     }
-    double mean = 0.0, var = 0.0;
-    for (const auto& r : results) mean += r.at("phi_star").get<double>() / static_cast<double>(results.size());
-    for (const auto& r : results) var += std::pow(r.at("phi_star").get<double>() - mean, 2);
-    std::printf("phistar run: %s, %zu sample%s: <Phi*> = %.6f, std %.6f; wrote %s\n", job.name.c_str(), results.size(),
-                results.size() > 1 ? "s" : "", mean, results.size() > 1 ? std::sqrt(var / (results.size() - 1)) : 0.0,
-                (fs::path(outdir) / "series.csv").c_str());
   }
-  std::int32_t eq = all_equilibrated;
-  comm.broadcast(std::span<std::int32_t>(&eq, 1));
-  return eq ? 0 : kNotEquilibrated;
+  world.broadcast(std::span<std::int32_t>(&eq, 1));
+  return eq < 0 ? 1 : eq ? 0 : kNotEquilibrated;
 }
 
 }  // namespace phistar::app

@@ -16,7 +16,9 @@ namespace phistar::app {
 /// complete and consistent are kept, not redone, so an interrupted series resumes losing at most the sample in
 /// flight. Exit status: 0 all equilibrated; 3 some stopped at the time cap without equilibrium (outputs written,
 /// marked so); 2 bad input; 1 other failure.
+/// Ensemble mode: with `ranks_per_sample` R (dividing the K ranks), K/R groups run different samples at once,
+/// each on its own R ranks — the same results as one after the other, bit for bit.
 int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
-                std::optional<std::int64_t> samples);
+                std::optional<std::int64_t> samples, std::optional<int> ranks_per_sample);
 
 }  // namespace phistar::app

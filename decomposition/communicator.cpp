@@ -63,6 +63,24 @@ Communicator Communicator::world() {
 
 Communicator Communicator::self() { return Communicator(reinterpret_cast<void*>(MPI_COMM_SELF), 0, 1); }
 
+Communicator Communicator::split(int colour) const {
+  MPI_Comm out;
+  MPI_Comm_split(as_comm(comm_), colour, rank_, &out);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(out, &rank);
+  MPI_Comm_size(out, &size);
+  Communicator c(reinterpret_cast<void*>(out), rank, size);
+  c.owned_ = std::shared_ptr<void>(reinterpret_cast<void*>(out), [](void* p) {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized) {
+      MPI_Comm comm = reinterpret_cast<MPI_Comm>(p);
+      MPI_Comm_free(&comm);
+    }
+  });
+  return c;
+}
+
 void Communicator::barrier() const { MPI_Barrier(as_comm(comm_)); }
 
 void Communicator::abort(int code) const {

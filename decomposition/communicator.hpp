@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,11 +25,14 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
 };
 
-/// MPI_COMM_WORLD or MPI_COMM_SELF, with the collectives phistar uses.
+/// MPI_COMM_WORLD, MPI_COMM_SELF or a split of one, with the collectives phistar uses.
 class Communicator {
  public:
   static Communicator world();
   static Communicator self();
+  /// Collective: ranks with the same colour form a new communicator (ordered by their rank here), freed when
+  /// its last copy goes (before MPI_Finalize).
+  Communicator split(int colour) const;
   int rank() const { return rank_; }
   int size() const { return size_; }
   void barrier() const;
@@ -62,6 +66,7 @@ class Communicator {
   Communicator(void* comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}
   void* comm_;  ///< MPI_Comm, kept opaque so that this header does not pull in mpi.h
   int rank_, size_;
+  std::shared_ptr<void> owned_;  ///< frees a split communicator with its last copy
 };
 
 }  // namespace phistar::decomposition

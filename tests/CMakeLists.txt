@@ -32,6 +32,7 @@ add_test(NAME cli_mpi_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_ran
 set_tests_properties(cli_mpi_ranks PROPERTIES LABELS "integration;mpi" TIMEOUT 600 PROCESSORS 2
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
-add_test(NAME cli_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/series_test.sh $<TARGET_FILE:phistar>)
-set_tests_properties(cli_series PROPERTIES LABELS "integration" TIMEOUT 300
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+add_test(NAME cli_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/series_test.sh $<TARGET_FILE:phistar>
+         ${MPIEXEC_EXECUTABLE})
+set_tests_properties(cli_series PROPERTIES LABELS "integration;mpi" TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

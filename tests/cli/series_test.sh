@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Series runs end to end: `phistar run --samples M` writes M samples and series.csv (rows, mean, std); a rerun
 # keeps finished samples; a corrupted sample is redone bit for bit; a series killed (SIGKILL) in the middle of a
-# sample resumes and ends with the same results as an uninterrupted one.
+# sample resumes and ends with the same results as an uninterrupted one; ensemble mode on 2 ranks (2 groups of 1
+# rank) writes bitwise the samples of the sequential run.
 set -u
 phistar=$1
+mpiexec=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
@@ -57,4 +59,13 @@ check "the kill landed inside sample 1" "[ ! -e '$work/b/sample-0001/result.json
 "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b2.log"
 check "the resumed series keeps sample 0 and redoes 1 and 2" "[ \$(grep -c 'finished before' '$work/b2.log') -eq 1 ]"
 check "interrupted + resumed = uninterrupted" "diff <(columns '$work/a/series.csv' | head -4) <(columns '$work/b/series.csv' | head -4)"
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/e" --ranks-per-sample 1 > "$work/e.log" 2>&1
+check "ensemble mode names its groups" "grep -q '2 groups of 1 rank' '$work/e.log'"
+check "ensemble series = sequential series" "diff <(columns '$work/a/series.csv' | head -4) <(columns '$work/e/series.csv' | head -4)"
+for k in 0 1 2; do
+  check "ensemble sample $k bitwise = sequential" \
+    "h5diff '$work/a/sample-000$k/final.h5' '$work/e/sample-000$k/final.h5' /particles/all/position /particles/all/position > /dev/null"
+done
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/f" --ranks-per-sample 3 2> "$work/err2.txt"; rc=$?
+check "--ranks-per-sample that does not divide the ranks exits 2" "[ $rc -eq 2 ] && grep -q 'must divide' '$work/err2.txt'"
 exit $fail
