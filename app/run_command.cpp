@@ -156,9 +156,15 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   for (int a = 0; a < 3; ++a)  // the cell's last strain rates: they enter the viscous forces (phistar stats)
     f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  nlohmann::ordered_json species = nlohmann::ordered_json::array();
+  const auto& comp = job.system.composition;
+  for (std::size_t k = 0; k < comp.species.size(); ++k)
+    species.push_back({{"diameter", comp.species[k].diameter}, {"count", comp.species[k].count},
+                       {"volume_fraction", comp.volume_fraction(k)}});
   result = {
       {"job", job.name},
       {"sample", sample},
+      {"system", {{"grains", comp.total()}, {"species", species}}},
       {"phi_star", dem.packing_fraction()},
       {"z", z},
       {"z_star", z_star},

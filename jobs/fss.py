@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Finite-size scaling of phistar series (PROTOCOL.md §5) and the paper's Table 1 and Figure 3.
+
+    /usr/bin/python3 jobs/fss.py OUTDIR... -o REPORT/
+
+Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result.json). Writes
+REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M),
+REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
+the monodisperse values shifted by +0.09, O'Hern's relation (shifted likewise) in green.
+Fits per p: ⟨Φ*⟩(N) = Φ∞ − δ0·N^−α (α free with ≥ 4 sizes, else fixed at 1/2 — said in the output) and the
+width w(N) = w0·N^−Ω from the standard deviations (≥ 3 sizes). Uses Debian's numpy, scipy and matplotlib.
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.optimize import curve_fit  # noqa: E402
+
+# PROTOCOL.md §7, Table 1: code → (p, N, M, ⟨Φ*⟩, ΔΦ*)
+PAPER = {
+    "A00": (0.0, 4000, 5, 0.637, 0.001), "A01": (0.0, 4000, 5, 0.6423, 0.0004),
+    "C00": (0.0, 1372, 10, 0.636, 0.0012), "C01": (0.0, 1372, 8, 0.636, 0.001),
+    "B10": (0.5, 2916, 5, 0.7041, 3e-4), "B11": (0.5, 2916, 5, 0.7070, 1.1e-4),
+    "C10": (0.5, 1372, 10, 0.7034, 6.1e-4), "C11": (0.5, 1372, 10, 0.7061, 7e-4),
+    "D10": (0.5, 700, 20, 0.7034, 1e-3), "B20": (0.7, 2916, 5, 0.7164, 1e-3),
+    "B21": (0.7, 2916, 3, 0.7207, 4e-4), "C20": (0.7, 1372, 10, 0.7165, 9.6e-4),
+    "D20": (0.7, 704, 20, 0.7165, 1.2e-3), "D21": (0.7, 704, 20, 0.7185, 1.05e-3),
+    "E20": (0.7, 352, 40, 0.7143, 2e-3),
+}
+OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
+MONO_SHIFT = 0.09
+
+
+def load_series(outdir):
+    """One series: job name, N, p, and Φ* of every sample."""
+    with open(os.path.join(outdir, "series.csv")) as f:
+        rows = [r for r in csv.DictReader(f) if r["sample"] not in ("mean", "std")]
+    if not rows:
+        raise ValueError(f"{outdir}/series.csv: no sample rows")
+    results = sorted(glob.glob(os.path.join(outdir, "sample-*", "result.json")))
+    if not results:
+        raise ValueError(f"{outdir}: no sample-*/result.json")
+    with open(results[0]) as f:
+        first = json.load(f)
+    species = first["system"]["species"]
+    p = species[-1]["volume_fraction"] if len(species) > 1 else 0.0
+    phi = np.array([float(r["phi_star"]) for r in rows])
+    return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 6), "phi": phi,
+            "equilibrated": all(r["equilibrated"] == "true" for r in rows)}
+
+
+def fit_phi(n, mean, sem, free_alpha=True):
+    """⟨Φ⟩(N) = Φ∞ − δ0 N^−α; returns the parameters and their standard errors (α fixed at 1/2 if not free)."""
+    n, mean, sem = map(np.asarray, (n, mean, sem))
+    sem = np.where(sem > 0, sem, max(float(np.max(sem)), 1e-6))
+    if free_alpha:
+        f = lambda x, phi, d0, a: phi - d0 * x ** (-a)  # noqa: E731
+        p0 = [float(np.max(mean)) + 0.005, 0.1, 0.5]
+    else:
+        f = lambda x, phi, d0: phi - d0 * x ** (-0.5)  # noqa: E731
+        p0 = [float(np.max(mean)) + 0.005, 0.1]
+    popt, pcov = curve_fit(f, n, mean, p0=p0, sigma=sem, absolute_sigma=True, maxfev=20000)
+    err = np.sqrt(np.diag(pcov))
+    out = {"phi_inf": popt[0], "phi_inf_err": err[0], "delta0": popt[1], "delta0_err": err[1]}
+    out.update({"alpha": popt[2], "alpha_err": err[2]} if free_alpha else {"alpha": 0.5, "alpha_err": 0.0, "alpha_fixed": True})
+    return out
+
+
+def fit_width(n, width):
+    """w(N) = w0 N^−Ω by least squares on log w."""
+    x, y = np.log(np.asarray(n, float)), np.log(np.asarray(width, float))
+    (slope, intercept), cov = np.polyfit(x, y, 1, cov=True)
+    err = np.sqrt(np.diag(cov))
+    return {"w0": math.exp(intercept), "w0_rel_err": err[1], "omega": -slope, "omega_err": err[0]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("outdirs", nargs="+", help="series directories written by phistar run")
+    ap.add_argument("-o", "--output", required=True, help="report directory")
+    args = ap.parse_args(argv)
+    series = []
+    for d in args.outdirs:
+        try:
+            series.append(load_series(d))
+        except (OSError, ValueError, KeyError) as e:
+            print(f"error: {d}: {e}", file=sys.stderr)
+            return 2
+    os.makedirs(args.output, exist_ok=True)
+
+    lines = ["| series | p | N | M | ⟨Φ*⟩ | std | paper ⟨Φ*⟩ ± ΔΦ* | (ours − paper)/(ΔΦ*/√M) | all equilibrated |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for s in sorted(series, key=lambda s: (s["p"], s["n"], s["job"])):
+        m, mean = len(s["phi"]), float(np.mean(s["phi"]))
+        std = float(np.std(s["phi"], ddof=1)) if m > 1 else 0.0
+        ref = PAPER.get(s["job"])
+        cmp = ""
+        if ref:
+            cmp = f"{ref[3]} ± {ref[4]} | {(mean - ref[3]) / (ref[4] / math.sqrt(m)):+.1f}"
+        else:
+            cmp = "— | —"
+        lines.append(f"| {s['job']} | {s['p']} | {s['n']} | {m} | {mean:.5f} | {std:.5f} | {cmp} | {s['equilibrated']} |")
+
+    fits = {}
+    for p in sorted({s["p"] for s in series}):
+        group = sorted([s for s in series if s["p"] == p], key=lambda s: s["n"])
+        n = [s["n"] for s in group]
+        if len(set(n)) < 2:
+            continue
+        mean = [float(np.mean(s["phi"])) for s in group]
+        std = [float(np.std(s["phi"], ddof=1)) if len(s["phi"]) > 1 else 0.0 for s in group]
+        sem = [sd / math.sqrt(len(s["phi"])) for sd, s in zip(std, group)]
+        fit = {"sizes": n, "phi_fit": fit_phi(n, mean, sem, free_alpha=len(set(n)) >= 4)}
+        if len(set(n)) >= 3 and all(w > 0 for w in std):
+            fit["width_fit"] = fit_width(n, std)
+        fits[str(p)] = fit
+    with open(os.path.join(args.output, "fss.json"), "w") as f:
+        json.dump(fits, f, indent=2, default=float)
+    with open(os.path.join(args.output, "table1.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+        for p, fit in fits.items():
+            ph = fit["phi_fit"]
+            alpha = "α = 1/2 fixed" if ph.get("alpha_fixed") else f"α = {ph['alpha']:.3f} ± {ph['alpha_err']:.3f}"
+            f.write(f"\np = {p}: Φ∞ = {ph['phi_inf']:.5f} ± {ph['phi_inf_err']:.5f}, δ0 = {ph['delta0']:.4f} ± "
+                    f"{ph['delta0_err']:.4f}, {alpha} (sizes {fit['sizes']})\n")
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=100)
+    colours = {0.0: "tab:blue", 0.5: "tab:red", 0.7: "tab:purple"}
+    for p in sorted({s["p"] for s in series}):
+        group = sorted([s for s in series if s["p"] == p], key=lambda s: s["n"])
+        shift = MONO_SHIFT if p == 0.0 else 0.0
+        x = [s["n"] ** -0.5 for s in group]
+        y = [float(np.mean(s["phi"])) + shift for s in group]
+        e = [float(np.std(s["phi"], ddof=1)) if len(s["phi"]) > 1 else 0.0 for s in group]
+        label = f"p = {p}" + (" (+0.09)" if shift else "")
+        ax.errorbar(x, y, yerr=e, fmt="o", capsize=3, color=colours.get(p, None), label=label)
+        if str(p) in fits:
+            ph = fits[str(p)]["phi_fit"]
+            nn = np.logspace(np.log10(min(s["n"] for s in group) / 2), 6, 100)
+            ax.plot(nn ** -0.5, ph["phi_inf"] - ph["delta0"] * nn ** (-ph["alpha"]) + shift, "--",
+                    color=colours.get(p, None), lw=1)
+    nn = np.logspace(np.log10(64), 6, 100)
+    ax.plot(nn ** -0.5, OHERN["phi"] - OHERN["delta0"] * nn ** (-OHERN["alpha"]) + MONO_SHIFT, color="green",
+            label="O'Hern et al. (mono, +0.09)")
+    ax.set_xlabel(r"$N^{-1/2}$")
+    ax.set_ylabel(r"$\Phi^*$")
+    ax.set_xlim(left=0)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.output, "figure3.png"))
+    print(f"wrote {args.output}/table1.md, fss.json, figure3.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+# jobs/fss.py: the fits recover known parameters from synthetic noisy data, and the report (table, fits,
+# Figure 3 PNG of the requested size) is written from series directories laid out as `phistar run` writes them.
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "jobs"))
+import fss  # noqa: E402
+
+failures = 0
+
+
+def check(name, ok):
+    global failures
+    print(("ok: " if ok else "FAIL: ") + name)
+    failures += 0 if ok else 1
+
+
+rng = np.random.default_rng(1)
+n = np.array([300, 700, 1400, 3000, 10000, 30000])
+truth = dict(phi_inf=0.705, delta0=0.12, alpha=0.5)
+sem = np.full(n.size, 2e-4)
+mean = truth["phi_inf"] - truth["delta0"] * n ** -truth["alpha"] + rng.normal(0, 2e-4, n.size)
+fit = fss.fit_phi(n, mean, sem)
+for k in ("phi_inf", "delta0", "alpha"):
+    check(f"fit recovers {k} = {truth[k]} (got {fit[k]:.4f} ± {fit[k + '_err']:.4f})",
+          abs(fit[k] - truth[k]) < 3 * fit[k + "_err"] + 1e-12 and fit[k + "_err"] > 0)
+fixed = fss.fit_phi(n, mean, sem, free_alpha=False)
+check("fixed-α fit recovers Φ∞", abs(fixed["phi_inf"] - truth["phi_inf"]) < 3 * fixed["phi_inf_err"])
+w = 0.16 * n ** -0.55 * np.exp(rng.normal(0, 0.03, n.size))
+wf = fss.fit_width(n, w)
+check(f"width fit recovers Ω = 0.55 (got {wf['omega']:.3f} ± {wf['omega_err']:.3f})", abs(wf["omega"] - 0.55) < 3 * wf["omega_err"])
+
+with tempfile.TemporaryDirectory() as tmp:
+    dirs = []
+    for job, p, N, phis in [("E20", 0.7, 352, [0.712, 0.716, 0.714]), ("D20", 0.7, 704, [0.716, 0.7155]),
+                            ("C20", 0.7, 1372, [0.7168, 0.7162]), ("C00", 0.0, 1372, [0.635, 0.637])]:
+        d = os.path.join(tmp, job)
+        os.makedirs(os.path.join(d, "sample-0000"))
+        with open(os.path.join(d, "series.csv"), "w") as f:
+            f.write("sample,equilibrated,phi_star\n")
+            for k, v in enumerate(phis):
+                f.write(f"{k},true,{v}\n")
+            f.write(f"mean,,{np.mean(phis)}\nstd,,{np.std(phis, ddof=1)}\n")
+        species = [{"diameter": 1.0, "count": N, "volume_fraction": 1.0 - p}]
+        if p > 0:
+            species.append({"diameter": 3.0, "count": 1, "volume_fraction": p})
+        with open(os.path.join(d, "sample-0000", "result.json"), "w") as f:
+            json.dump({"job": job, "system": {"grains": N, "species": species}}, f)
+        dirs.append(d)
+    report = os.path.join(tmp, "report")
+    check("fss.py exits 0", fss.main(dirs + ["-o", report]) == 0)
+    table = open(os.path.join(report, "table1.md")).read()
+    check("table lists every series with the paper's value", all(j in table for j in ("E20", "D20", "C20", "C00")) and "0.7143 ± 0.002" in table)
+    fits = json.load(open(os.path.join(report, "fss.json")))
+    check("a fit for p = 0.7 (3 sizes, α fixed)", "0.7" in fits and fits["0.7"]["phi_fit"].get("alpha_fixed") is True)
+    png = os.path.join(report, "figure3.png")
+    with open(png, "rb") as f:
+        head = f.read(24)
+    width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+    check(f"figure3.png is a 640×480 PNG (got {width}×{height})", head[:8] == b"\x89PNG\r\n\x1a\n" and (width, height) == (640, 480))
+    check("a missing series.csv exits 2", fss.main([tmp, "-o", report]) == 2)
+sys.exit(1 if failures else 0)
