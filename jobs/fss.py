@@ -55,7 +55,8 @@ def load_series(outdir):
     species = first["system"]["species"]
     p = species[-1]["volume_fraction"] if len(species) > 1 else 0.0
     phi = np.array([float(r["phi_star"]) for r in rows])
-    return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 6), "phi": phi,
+    # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
+    return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
             "equilibrated": all(r["equilibrated"] == "true" for r in rows)}
 
 
