@@ -106,7 +106,14 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     return 1;
   }
   decomposition::MpiDomain domain(comm, partition);
-  engine::dem::DemSystem dem(seed.state, options, domain);
+  std::optional<engine::dem::DemSystem> system;
+  try {
+    system.emplace(seed.state, options, domain);
+  } catch (const std::invalid_argument& e) {  // thrown on every rank alike (global quantities): a job problem
+    if (root) std::fprintf(stderr, "error: %s: %s\n", job.file.c_str(), e.what());
+    return kBadInput;
+  }
+  engine::dem::DemSystem& dem = *system;
   seed.state = {};  // scattered: rank 0 no longer needs the whole state
   const double interval = job.dem.progress_interval, cap = job.dem.max_time;
   if (root)
