@@ -109,6 +109,9 @@ void NeighbourList::make_pairs(const DemParticles& p) {
       const auto first = partner_.begin() + static_cast<std::ptrdiff_t>(offset_[j]);
       const auto last = partner_.begin() + static_cast<std::ptrdiff_t>(offset_[j + 1]);
       const auto at = std::lower_bound(first, last, p.gid[i], [&](std::uint32_t x, std::int64_t g) { return p.gid[x] < g; });
+      if (at == last || *at != i)  // lists are symmetric unless two grains share a gid
+        throw std::logic_error("neighbour list: grain gid " + std::to_string(p.gid[i]) + " is missing from the list of gid " +
+                               std::to_string(p.gid[j]) + " (duplicate global ids?)");
       entry_pair_[k] = entry_pair_[static_cast<std::size_t>(at - partner_.begin())] | kSideB;
     }
   const auto base = static_cast<std::uint32_t>(pair_a_.size());
