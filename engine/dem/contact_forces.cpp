@@ -7,12 +7,12 @@
 namespace phistar::engine::dem {
 
 namespace {
-/// Force of pair q (a, b) as f·n with n from a to b (0 and false when apart), and a's terms of the global
-/// sums added to `share`. Specialised on the contact model and the tensile clip so that the inner loop has no
+/// Force of pair q (a, b) as f·n with n from a to b (0 and false when apart), its magnitude in `f_out` if
+/// given, and a's terms of the global sums added to `share` if given. Specialised on the contact model and the tensile clip so that the inner loop has no
 /// branch on the law; the arithmetic is symmetric in a and b, so the pair gives the same bits from either side.
 template <ContactModel Model, bool Tensile>
 [[gnu::always_inline]] inline bool pair(const DemParticles& p, const Vec3& L, const Vec3& rate, double E, double zeta, std::uint32_t a,
-                 std::uint32_t b, Vec3& fn, double* share) {
+                 std::uint32_t b, Vec3& fn, double* share, double* f_out = nullptr) {
   const double lx = PeriodicCell::image(p.s[b][0] - p.s[a][0]) * L[0];
   const double ly = PeriodicCell::image(p.s[b][1] - p.s[a][1]) * L[1];
   const double lz = PeriodicCell::image(p.s[b][2] - p.s[a][2]) * L[2];
@@ -21,6 +21,7 @@ template <ContactModel Model, bool Tensile>
   const double contact = ra + rb;
   if (dist2 >= contact * contact) {
     fn = {0.0, 0.0, 0.0};
+    if (f_out) *f_out = 0.0;
     return false;
   }
   const double dist = std::sqrt(dist2);
@@ -34,17 +35,10 @@ template <ContactModel Model, bool Tensile>
   closing -= (ub[1] - ua[1] + rate[1] * ly) * ny;
   closing -= (ub[2] - ua[2] + rate[2] * lz) * nz;
   const double ma = p.mass[a], mb = p.mass[b];
-  const double m_eff = ma * mb / (ma + mb);
-  double elastic, kn;
-  if constexpr (Model == ContactModel::linear) {
-    elastic = E * h, kn = E;
-  } else {
-    const double root = std::sqrt(ra * rb / contact * h);
-    elastic = (2.0 / 3.0) * E * root * h, kn = E * root;
-  }
-  double f = elastic + zeta * 2.0 * std::sqrt(m_eff * kn) * closing;
-  if constexpr (!Tensile) f = f > 0.0 ? f : 0.0;
+  double kn;
+  const double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, ma * mb / (ma + mb), ra * rb / contact, kn);
   fn = {f * nx, f * ny, f * nz};
+  if (f_out) *f_out = f;
   if (share) {
     const double fl = f * dist;
     share[0] += fl * nx * nx, share[1] += fl * ny * ny, share[2] += fl * nz * nz;
@@ -97,6 +91,21 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   return sums;
 }
 }  // namespace
+
+double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::uint32_t i,
+                  std::uint32_t j) {
+  Vec3 fn;
+  double f = 0.0;
+  const double E = law.stiffness, zeta = law.damping_ratio;
+  if (law.model == ContactModel::linear) {
+    if (law.tensile_viscous) pair<ContactModel::linear, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
+    else pair<ContactModel::linear, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
+  } else {
+    if (law.tensile_viscous) pair<ContactModel::hertz, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
+    else pair<ContactModel::hertz, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
+  }
+  return f;
+}
 
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                  const ContactLaw& law) {

@@ -37,17 +37,10 @@ struct GrainSums {
   Eigen::Vector3d stiffness(double volume) const;
 };
 
-/// Normal force of the touching pair (i, j) with separation l = dist·n (from i to j, dist < r_i + r_j, n = l·(1/dist)),
-/// for outputs and statistics: the same operations, in the same order, as the specialised kernel of
-/// compute_contact_forces (contact_forces.cpp), so both give the same bits — change them together.
-inline double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::size_t i,
-                         std::size_t j, const Vec3& l, const Vec3& n, double dist) {
-  const double contact = p.radius[i] + p.radius[j];
-  double closing = 0.0;  // −(v_j − v_i)·n with v = u + ε̇ ∘ r
-  for (int a = 0; a < 3; ++a) closing -= (p.u[j][a] - p.u[i][a] + cell.strain_rate[a] * l[a]) * n[a];
-  const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-  return law.force(contact - dist, closing, m_eff, p.radius[i] * p.radius[j] / contact);
-}
+/// Normal force of the pair (i, j) (0 when apart), for outputs and statistics: the very kernel the dynamics use,
+/// so the reported forces are the same bits as the ones that moved the grains.
+double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::uint32_t i,
+                  std::uint32_t j);
 
 /// Overwrites p.force for the owned grains and returns this rank's sums (contacts, stiffness and kinetic terms).
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,

@@ -163,9 +163,7 @@ std::vector<ContactRecord> DemSystem::contacts() {
       const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
       const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
       if (dist >= p_.radius[i] + p_.radius[j]) continue;
-      const double inv = 1.0 / dist;  // n as the force kernel computes it, so that the forces agree to the bit
-      const Vec3 n{l[0] * inv, l[1] * inv, l[2] * inv};
-      out.push_back({p_.gid[i], p_.gid[j], pair_force(p_, cell_, options_.law, i, j, l, n, dist)});
+      out.push_back({p_.gid[i], p_.gid[j], pair_force(p_, cell_, options_.law, static_cast<std::uint32_t>(i), j)});
     }
   std::sort(out.begin(), out.end(), [](const ContactRecord& x, const ContactRecord& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;

@@ -58,12 +58,11 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
       const std::uint32_t j = net.partner[k];
       const Vec3 l = cell.separation(p.s[i], p.s[j]);
       const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
-      const double inv = 1.0 / dist;  // n as the force kernel computes it, so that the forces agree to the bit
-      const Vec3 nrm{l[0] * inv, l[1] * inv, l[2] * inv};
+      const Vec3 nrm{l[0] / dist, l[1] / dist, l[2] / dist};
       const bool carries = !net.rattler[i] && !net.rattler[j];
       const bool lower = p.gid[i] < p.gid[j];
       if (!carries && !lower) continue;
-      const double f = pair_force(p, cell, law, i, j, l, nrm, dist);
+      const double f = pair_force(p, cell, law, static_cast<std::uint32_t>(i), j);
       if (lower) {
         ++st.touching;
         symmetric_terms(f * dist, nrm, &sums[T]);
