@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: MIT
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})  # support/: configurations shared by tests
 # Serial gtests (label "serial"), MPI gtests on exactly 2 ranks (label "mpi"), and end-to-end CLI checks
 # (label "integration").
 set(ENGINE_LIBS phistar_engine)

@@ -3,10 +3,7 @@
 set -u
 phistar=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+source "$(dirname "$0")/lib.sh"
 
 "$phistar" --help > "$work/help.txt"; rc=$?
 check "--help exits 0" "[ $rc -eq 0 ]"

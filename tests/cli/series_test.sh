@@ -6,10 +6,7 @@
 set -u
 phistar=$1
 mpiexec=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+source "$(dirname "$0")/lib.sh"
 
 cat > "$work/job.toml" <<'JOB'
 [job]

@@ -7,8 +7,6 @@
 #include <cstring>
 #include <map>
 #include <memory>
-#include <numbers>
-#include <random>
 
 #include "communicator.hpp"
 #include "dem/contact_network.hpp"
@@ -17,6 +15,7 @@
 #include "ls/seeding.hpp"
 #include "mpi_domain.hpp"
 #include "partition.hpp"
+#include "support/configurations.hpp"
 
 using namespace phistar;
 using namespace phistar::engine;
@@ -24,19 +23,6 @@ using namespace phistar::engine::dem;
 using decomposition::Communicator;
 
 namespace {
-HardSphereState diluted_fcc() {
-  const HardSphereState fcc = place_fcc(binary_composition(864, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
-  HardSphereState out;
-  out.box = fcc.box;
-  std::mt19937_64 rng(5);
-  for (std::size_t i = 0; i < fcc.size(); ++i)
-    if (std::uniform_real_distribution<double>(0, 1)(rng) > 0.45) {
-      out.position.push_back(fcc.position[i]), out.velocity.push_back({0, 0, 0});
-      out.diameter.push_back(1.0), out.species.push_back(0), out.id.push_back(fcc.id[i]);
-    }
-  return out;
-}
-
 /// The state in a cell shrunk by `squeeze`, on rank 0 of `comm` only (the others get nothing), distributed.
 DemParticles distributed(const HardSphereState& s, double squeeze, PeriodicCell& cell, decomposition::MpiDomain& domain,
                          NeighbourList& list, double halo) {
@@ -50,7 +36,7 @@ DemParticles distributed(const HardSphereState& s, double squeeze, PeriodicCell&
 
 TEST(StatisticsMpi, RattlerCascadesAcrossTheRankBoundary) {
   const auto world = Communicator::world();
-  const HardSphereState s = diluted_fcc();
+  const HardSphereState s = phistar::testing::diluted_fcc();
   auto grid = std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1});
   // Reference: one process (every rank computes it).
   PeriodicCell ref_cell;

@@ -9,13 +9,13 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include "dem/contact_network.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/statistics.hpp"
 #include "ls/placement.hpp"
 #include "ls/seeding.hpp"
+#include "support/configurations.hpp"
 
 using namespace phistar::engine;
 using namespace phistar::engine::dem;
@@ -107,18 +107,9 @@ TEST(Statistics, BinaryIdentitiesHold) {
 }
 
 TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
-  // FCC in contact (cell shrunk 0.1 %), 45 % of the grains deleted at random: degrees 0–12, cascades.
-  const HardSphereState fcc = place_fcc(binary_composition(864, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
-  HardSphereState diluted;
-  diluted.box = fcc.box;
-  std::mt19937_64 rng(5);
-  for (std::size_t i = 0; i < fcc.size(); ++i)
-    if (std::uniform_real_distribution<double>(0, 1)(rng) > 0.45) {
-      diluted.position.push_back(fcc.position[i]), diluted.velocity.push_back({0, 0, 0});
-      diluted.diameter.push_back(1.0), diluted.species.push_back(0), diluted.id.push_back(fcc.id[i]);
-    }
+  // Diluted FCC in contact (cell shrunk 0.1 %): degrees 0–12, cascades.
   PeriodicCell cell;
-  DemParticles p = particles_from(diluted, cell);
+  DemParticles p = particles_from(phistar::testing::diluted_fcc(), cell);
   for (double& L : cell.length) L *= 0.999;
   NeighbourList list(0.2);
   list.build(p, cell);
