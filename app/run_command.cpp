@@ -267,33 +267,24 @@ std::string series_csv(const std::vector<nlohmann::ordered_json>& results) {
 }
 }  // namespace
 
-int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
-                std::optional<std::int64_t> samples_override, std::optional<int> ranks_per_sample) {
-  const auto world = decomposition::Communicator::world();
-  const bool world_root = world.rank() == 0;
-  io::Job job;
-  engine::dem::DemOptions options;
-  // Rank 0 validates the job, then hands every rank the resolved job.
-  std::string resolved;
-  int status = 0;
-  const int per_sample = ranks_per_sample.value_or(world.size());
-  if (world_root) {
-    try {
-      if (per_sample < 1 || world.size() % per_sample != 0)
-        throw std::runtime_error("--ranks-per-sample " + std::to_string(per_sample) + " must divide the " +
-                                 std::to_string(world.size()) + " ranks of the run");
-      job = io::load_job(job_path);
-      options = job.dem_options();
-      resolved = job.to_toml();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      status = kBadInput;
-    }
-  }
-  if ((status = shared_status(world, status)) != 0) return status;
-  world.broadcast(resolved);
-  if (!world_root) job = io::parse_job(resolved, job_path), options = job.dem_options();
+namespace {
+/// Mean and sample standard deviation of one result number over a series.
+std::pair<double, double> mean_std(const std::vector<nlohmann::ordered_json>& results, const char* group, const char* key) {
+  double mean = 0.0, var = 0.0;
+  auto value = [&](const nlohmann::ordered_json& r) { return (group ? r.at(group) : r).at(key).get<double>(); };
+  for (const auto& r : results) mean += value(r) / static_cast<double>(results.size());
+  for (const auto& r : results) var += (value(r) - mean) * (value(r) - mean);
+  return {mean, results.size() > 1 ? std::sqrt(var / static_cast<double>(results.size() - 1)) : 0.0};
+}
 
+/// The series of one job in `outdir`: its samples (or `only_sample`), then series.csv. Collective over `world`;
+/// `results` (world rank 0) gets every sample's result.json. Returns the exit status of run_command.
+int run_series(const io::Job& job, const fs::path& outdir, const decomposition::Communicator& world, int per_sample,
+               std::optional<std::uint64_t> only_sample, std::optional<std::int64_t> samples_override,
+               std::vector<nlohmann::ordered_json>& results) {
+  const bool world_root = world.rank() == 0;
+  const engine::dem::DemOptions options = job.dem_options();
+  int status = 0;
   // Ensemble mode: the ranks form groups of `per_sample`, each running every groups-th sample of the list.
   const int groups = world.size() / per_sample, group = world.rank() / per_sample;
   const decomposition::Communicator comm = groups == 1 ? world : world.split(group);
@@ -309,7 +300,7 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
     const std::uint64_t k = list[at];
     char name[32];
     std::snprintf(name, sizeof name, "sample-%04llu", static_cast<unsigned long long>(k));
-    const fs::path dir = fs::path(outdir) / name;
+    const fs::path dir = outdir / name;
     nlohmann::ordered_json result;
     std::int32_t done = 0;
     status = 0;
@@ -351,7 +342,7 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
                                                             reinterpret_cast<const std::byte*>(mine.data()) + mine.size()));
   std::int32_t eq = 1;
   if (world_root) {
-    std::vector<nlohmann::ordered_json> results;
+    results.clear();
     std::istringstream lines(std::string(reinterpret_cast<const char*>(gathered.data()), gathered.size()));
     for (std::string line; std::getline(lines, line);) results.push_back(nlohmann::ordered_json::parse(line));
     std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) {
@@ -360,24 +351,110 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
     for (const auto& r : results) eq = eq && r.at("equilibrated").get<bool>();
     if (!only_sample) {
       try {
-        write_text_atomically(fs::path(outdir) / "series.csv", series_csv(results));
+        write_text_atomically(outdir / "series.csv", series_csv(results));
       } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         eq = -1;
       }
-      double mean = 0.0, var = 0.0;
-      for (const auto& r : results) mean += r.at("phi_star").get<double>() / static_cast<double>(results.size());
-      for (const auto& r : results) var += std::pow(r.at("phi_star").get<double>() - mean, 2);
+      const auto [mean, sd] = mean_std(results, nullptr, "phi_star");
       if (eq >= 0)
         std::printf("phistar run: %s, %zu sample%s (%d group%s of %d rank%s): <Phi*> = %.6f, std %.6f; wrote %s\n",
                     job.name.c_str(), results.size(), results.size() > 1 ? "s" : "", groups, groups > 1 ? "s" : "",
-                    per_sample, per_sample > 1 ? "s" : "", mean,
-                    results.size() > 1 ? std::sqrt(var / static_cast<double>(results.size() - 1)) : 0.0,
-                    (fs::path(outdir) / "series.csv").c_str());
+                    per_sample, per_sample > 1 ? "s" : "", mean, sd, (outdir / "series.csv").c_str());
     }
   }
   world.broadcast(std::span<std::int32_t>(&eq, 1));
   return eq < 0 ? 1 : eq ? 0 : kNotEquilibrated;
+}
+
+/// sweep.csv: one row per series of the sweep — its swept values, M, how many equilibrated, mean and standard
+/// deviation of Φ*, z*, the rattler fraction, τ and wall time — then the folder.
+std::string sweep_csv(const std::vector<io::Job>& jobs, const std::vector<std::vector<nlohmann::ordered_json>>& series) {
+  std::string out;
+  for (const auto& v : jobs.front().sweep) out += v.key + ",";
+  const std::vector<std::pair<const char*, const char*>> numbers = {
+      {nullptr, "phi_star"}, {"statistics", "z_star"}, {nullptr, "rattler_fraction"}, {nullptr, "tau"}, {nullptr, "wall_seconds"}};
+  out += "samples,equilibrated";
+  for (const auto& [g, k] : numbers) out += std::string(",") + k + "_mean," + k + "_std";
+  out += ",folder\n";
+  char buf[64];
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    for (const auto& v : jobs[j].sweep) out += v.value + ",";
+    std::size_t eq = 0;
+    for (const auto& r : series[j]) eq += r.at("equilibrated").get<bool>();
+    out += std::to_string(series[j].size()) + "," + std::to_string(eq);
+    for (const auto& [g, k] : numbers) {
+      const auto [m, sd] = mean_std(series[j], g, k);
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g", m, sd);
+      out += buf;
+    }
+    out += "," + jobs[j].sweep_label + "\n";
+  }
+  return out;
+}
+}  // namespace
+
+int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
+                std::optional<std::int64_t> samples_override, std::optional<int> ranks_per_sample) {
+  const auto world = decomposition::Communicator::world();
+  const bool world_root = world.rank() == 0;
+  // Rank 0 validates the job (every series of a sweep), then hands every rank the resolved jobs.
+  std::vector<io::Job> jobs;
+  std::vector<std::string> resolved;
+  int status = 0;
+  const int per_sample = ranks_per_sample.value_or(world.size());
+  if (world_root) {
+    try {
+      if (per_sample < 1 || world.size() % per_sample != 0)
+        throw std::runtime_error("--ranks-per-sample " + std::to_string(per_sample) + " must divide the " +
+                                 std::to_string(world.size()) + " ranks of the run");
+      jobs = io::load_jobs(job_path);
+      for (const auto& job : jobs) job.dem_options(), resolved.push_back(job.to_toml());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      status = kBadInput;
+    }
+  }
+  if ((status = shared_status(world, status)) != 0) return status;
+  std::int32_t count = static_cast<std::int32_t>(jobs.size());
+  world.broadcast(std::span<std::int32_t>(&count, 1));
+  resolved.resize(count);
+  std::vector<std::string> labels(count);  // the series' folders in a sweep; one empty label for a plain job
+  for (std::int32_t j = 0; j < count; ++j) {
+    if (world_root) labels[j] = jobs[j].sweep_label;
+    world.broadcast(resolved[j]);
+    world.broadcast(labels[j]);
+  }
+  if (!world_root) {
+    for (const auto& text : resolved) jobs.push_back(io::parse_job(text, job_path));
+  }
+  if (labels.front().empty()) {
+    std::vector<nlohmann::ordered_json> results;
+    return run_series(jobs.front(), outdir, world, per_sample, only_sample, samples_override, results);
+  }
+
+  // A sweep: each combination is a series in OUTDIR/<label>/, one after the other (each resumes on its own).
+  if (world_root)
+    std::printf("phistar run: sweep of %zu series (%s) in %s\n", jobs.size(), jobs.front().file.c_str(), outdir.c_str());
+  std::vector<std::vector<nlohmann::ordered_json>> series(jobs.size());
+  int worst = 0;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    if (world_root)
+      std::printf("phistar run: series %zu/%zu: %s -> %s/\n", j + 1, jobs.size(), jobs[j].name.c_str(), labels[j].c_str());
+    status = run_series(jobs[j], fs::path(outdir) / labels[j], world, per_sample, only_sample, samples_override, series[j]);
+    if (status != 0 && status != kNotEquilibrated) return status;
+    worst = std::max(worst, status);
+  }
+  if (world_root) {
+    try {
+      write_text_atomically(fs::path(outdir) / "sweep.csv", sweep_csv(jobs, series));
+      std::printf("phistar run: sweep of %zu series done; wrote %s\n", jobs.size(), (fs::path(outdir) / "sweep.csv").c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      worst = 1;
+    }
+  }
+  return shared_status(world, worst);
 }
 
 }  // namespace phistar::app

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <vector>
 
 #include "h5md_file.hpp"
 #include "job.hpp"
@@ -54,8 +55,14 @@ void print_seed_summary(const io::Job& job, const engine::SeedReport& r) {
 
 int check_command(const std::string& job_path) {
   try {
-    const io::Job job = io::load_job(job_path);
-    std::fputs(job.to_toml().c_str(), stdout);
+    const std::vector<io::Job> jobs = io::load_jobs(job_path);
+    if (jobs.size() == 1 && jobs.front().sweep.empty()) {
+      std::fputs(jobs.front().to_toml().c_str(), stdout);
+      return 0;
+    }
+    std::printf("# %s: a sweep of %zu series, each run by `phistar run` in OUTDIR/<folder>/\n", job_path.c_str(), jobs.size());
+    for (const auto& job : jobs) std::printf("#   %s\n", job.sweep_label.c_str());
+    for (const auto& job : jobs) std::printf("\n# ---- series %s (folder %s)\n%s", job.name.c_str(), job.sweep_label.c_str(), job.to_toml().c_str());
     return 0;
   } catch (const io::JobError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "composition.hpp"
 #include "dem/dem_system.hpp"
@@ -61,6 +62,11 @@ struct SeriesSection {
   std::int64_t samples = 1;  ///< M
 };
 
+/// One swept key of a [sweep] and the value it takes in this series (as written in the job file).
+struct SweepValue {
+  std::string key, value;
+};
+
 struct Job {
   std::string file;  ///< path as given (for messages)
   std::string name;
@@ -73,6 +79,11 @@ struct Job {
   DemSection dem;
   SeriesSection series;
   std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing
+  /// A point of a sweep: the swept keys and their values here, and the series' folder name ("n=352_large_fraction=0.5",
+  /// a key's last part unless two swept keys share it). Empty for a plain job. The resolved TOML holds the values, not
+  /// the sweep.
+  std::vector<SweepValue> sweep;
+  std::string sweep_label;
 
   /// Source line of a key (its table's line, or 1 when neither is known).
   long line_of(const std::string& key) const;
@@ -84,9 +95,16 @@ struct Job {
   std::string to_toml() const;
 };
 
-/// Parses and validates a job file. Throws JobError.
+/// Parses and validates a job file of one series (a sweep is an error: use load_jobs). Throws JobError.
 Job load_job(const std::string& path);
 /// Parses and validates job text; `name` is the file name used in messages. Throws JobError.
 Job parse_job(const std::string& text, const std::string& name);
+
+/// A job file with a [sweep] table — dotted job keys with lists of values, e.g. `"system.n" = [352, 704, 1372]` —
+/// expands into one job per combination (Cartesian product, the first key varying slowest), each validated in full
+/// (an invalid value is reported at its line in the sweep); each job's name gets ":" + its label. A file without
+/// [sweep] gives its one job.
+std::vector<Job> load_jobs(const std::string& path);
+std::vector<Job> parse_jobs(const std::string& text, const std::string& name);
 
 }  // namespace phistar::io

@@ -4,7 +4,7 @@
 #   sbatch --array=1-$(wc -l < sweep.txt) jobs/cluster/sweep.slurm sweep.txt OUTROOT [RANKS_PER_SAMPLE]
 # Task i runs the i-th job of the list into OUTROOT/<job file name without .toml>/ (resumable as in
 # series.slurm). Then: /usr/bin/python3 jobs/fss.py OUTROOT/* -o OUTROOT/report
-# (Parameter lists inside one job file — issue #5's sweeps — are not implemented yet: write one file per point.)
+# (A [sweep] job file runs all its series in one allocation with series.slurm; this array runs job files side by side.)
 #SBATCH --job-name=phistar-sweep
 #SBATCH --ntasks=8
 #SBATCH --time=04:00:00

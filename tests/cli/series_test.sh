@@ -2,7 +2,7 @@
 # Series runs end to end: `phistar run --samples M` writes M samples and series.csv (rows, mean, std); a rerun
 # keeps finished samples; a corrupted sample is redone bit for bit; a series killed (SIGKILL) in the middle of a
 # sample resumes and ends with the same results as an uninterrupted one; ensemble mode on 2 ranks (2 groups of 1
-# rank) writes bitwise the samples of the sequential run.
+# rank) writes bitwise the samples of the sequential run; a sweep job runs one series per point.
 set -u
 phistar=$1
 mpiexec=$2
@@ -65,4 +65,19 @@ for k in 0 1 2; do
 done
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/f" --ranks-per-sample 3 2> "$work/err2.txt"; rc=$?
 check "--ranks-per-sample that does not divide the ranks exits 2" "[ $rc -eq 2 ] && grep -q 'must divide' '$work/err2.txt'"
+# A sweep: two values of N, each a series in its own folder; the n = 256 series is the plain job's sample 0.
+{ sed '/^\[series\]/,$d' "$work/job.toml"; printf '[series]\nsamples = 1\n[sweep]\n"system.n" = [200, 256]\n'; } > "$work/sweep.toml"
+"$phistar" check "$work/sweep.toml" > "$work/sweep_check.txt"
+check "check lists the sweep's series" "grep -q 'a sweep of 2 series' '$work/sweep_check.txt' && grep -q '^#   n=200$' '$work/sweep_check.txt'"
+"$phistar" run "$work/sweep.toml" -o "$work/s" > "$work/s.log"; rc=$?
+check "the sweep runs (exit 3: time cap)" "[ $rc -eq 3 ]"
+check "one folder per point, each a series" "[ -s '$work/s/n=200/series.csv' ] && [ -s '$work/s/n=256/series.csv' ]"
+check "the points have their N" "grep -q '\"grains\": 200' '$work/s/n=200/sample-0000/result.json' && grep -q '\"grains\": 256' '$work/s/n=256/sample-0000/result.json'"
+check "sweep.csv: header and a row per series" "[ \$(wc -l < '$work/s/sweep.csv') -eq 3 ] && head -1 '$work/s/sweep.csv' | grep -q '^system.n,samples,equilibrated,phi_star_mean' && grep -q ',n=256$' '$work/s/sweep.csv'"
+check "the n = 256 point is bitwise the plain job's sample 0" \
+  "h5diff '$work/a/sample-0000/final.h5' '$work/s/n=256/sample-0000/final.h5' /particles/all/position /particles/all/position > /dev/null"
+"$phistar" run "$work/sweep.toml" -o "$work/s" > "$work/s2.log"
+check "a rerun of the sweep keeps every finished sample" "[ \$(grep -c 'finished before' '$work/s2.log') -eq 2 ]"
+"$phistar" seed "$work/sweep.toml" -o "$work/x.h5" 2> "$work/s_err.txt"; rc=$?
+check "phistar seed refuses a sweep (exit 2, says why)" "[ $rc -eq 2 ] && grep -q 'is a sweep' '$work/s_err.txt'"
 exit $fail

@@ -74,7 +74,7 @@ TEST(JobFiles, EveryShippedJobParses) {
   int n = 0;
   for (const auto& entry : fs::recursive_directory_iterator(source_dir() / "jobs"))
     if (entry.path().extension() == ".toml") {
-      EXPECT_NO_THROW(io::load_job(entry.path().string())) << entry.path();
+      EXPECT_NO_THROW(io::load_jobs(entry.path().string())) << entry.path();
       ++n;
     }
   EXPECT_GE(n, 3);
@@ -150,4 +150,88 @@ TEST(Job, EveryPaperJobParsesWithItsSeriesSize) {
     ++files;
   }
   EXPECT_GE(files, 4);
+}
+
+namespace {
+const char* kSweepBase = R"([job]
+name = "fss"
+[system]
+n = 700
+size_ratio = 3
+large_fraction = 0.5
+[placement]
+phi = 0.05
+[agitation]
+phi = 0.6
+growth_rate = 0.05
+[dem]
+stiffness = 1e4
+)";
+}
+
+TEST(Sweep, ExpandsToEveryCombinationInOrder) {
+  const std::string text = std::string(kSweepBase) + R"(
+[sweep]
+"system.n" = [352, 704, 1372]
+system.large_fraction = [0.5, 0.7]
+dem.stiffness = [1e4]
+)";
+  const auto jobs = io::parse_jobs(text, "sweep.toml");
+  ASSERT_EQ(jobs.size(), 6u);
+  const std::vector<std::pair<std::int64_t, double>> expect = {{352, 0.5}, {352, 0.7}, {704, 0.5},
+                                                               {704, 0.7}, {1372, 0.5}, {1372, 0.7}};
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    EXPECT_EQ(jobs[k].system.n, expect[k].first);
+    EXPECT_EQ(jobs[k].system.large_fraction, expect[k].second);
+    EXPECT_EQ(jobs[k].system.composition.total(), expect[k].first);
+    ASSERT_EQ(jobs[k].sweep.size(), 3u);
+    EXPECT_EQ(jobs[k].sweep[0].key, "system.n");
+    EXPECT_EQ(jobs[k].sweep[1].key, "system.large_fraction");
+    // each point resolves to a plain job (no sweep left) that parses back to itself
+    EXPECT_EQ(io::parse_job(jobs[k].to_toml(), "again.toml").to_toml(), jobs[k].to_toml());
+  }
+  EXPECT_EQ(jobs[0].sweep_label, "n=352_large_fraction=0.5_stiffness=10000");
+  EXPECT_EQ(jobs[5].sweep_label, "n=1372_large_fraction=0.7_stiffness=10000");
+  EXPECT_EQ(jobs[3].sweep[0].value, "704");
+  // the N2 of each point is the helper's rounding for that point
+  EXPECT_EQ(jobs[0].system.composition.species[1].count, 13);
+  EXPECT_EQ(jobs[1].system.composition.species[1].count, 28);
+}
+
+TEST(Sweep, KeysSharingALastPartAreLabelledInFull) {
+  const auto jobs = io::parse_jobs(std::string(kSweepBase) + "[sweep]\n\"placement.phi\" = [0.05, 0.1]\n\"agitation.phi\" = [0.6, 0.62]\n",
+                                   "s.toml");
+  ASSERT_EQ(jobs.size(), 4u);
+  EXPECT_EQ(jobs[1].sweep_label, "placement.phi=0.05_agitation.phi=0.62");
+  EXPECT_EQ(jobs[1].agitation.phi, 0.62);
+}
+
+TEST(Sweep, BadSweepsNameTheirLine) {
+  auto error_of = [](const std::string& sweep) {
+    try {
+      io::parse_jobs(std::string(kSweepBase) + "[sweep]\n" + sweep, "s.toml");
+    } catch (const io::JobError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // the base has 13 lines, [sweep] is line 14: the swept key is on line 15
+  EXPECT_NE(error_of("\"system.n\" = 352\n").find("s.toml:15: key 'sweep.system.n' = 352: must be a non-empty list"),
+            std::string::npos);
+  EXPECT_NE(error_of("\"system.n\" = []\n").find("must be a non-empty list"), std::string::npos);
+  EXPECT_NE(error_of("\"n\" = [352]\n").find("s.toml:15: key 'sweep.n'"), std::string::npos);
+  EXPECT_NE(error_of("\"output.n\" = [352]\n").find("names a key of a job table"), std::string::npos);
+  EXPECT_NE(error_of("\"system.n\" = [352, 352]\n").find("lists 352 twice"), std::string::npos);
+  EXPECT_NE(error_of("\"system\" = [1]\n").find("names a key of a job table"), std::string::npos);
+  // a value that is invalid for its key is reported by the key's own validation, at the sweep's line
+  const std::string range = error_of("\"system.n\" = [352,\n  1]\n");
+  EXPECT_NE(range.find("s.toml:16: key 'system.n' = 1: must be an integer in [2,"), std::string::npos) << range;
+  EXPECT_NE(error_of("\"dem.no_such_key\" = [1]\n").find("key 'dem.no_such_key' = 1: unknown key"), std::string::npos);
+  // a sweep given to a one-series reader
+  try {
+    io::parse_job(std::string(kSweepBase) + "[sweep]\n\"system.n\" = [352]\n", "s.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const io::JobError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml:14: key 'sweep': this file is a sweep"), std::string::npos) << e.what();
+  }
 }
