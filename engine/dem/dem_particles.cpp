@@ -4,7 +4,7 @@
 namespace phistar::engine::dem {
 
 void DemParticles::append(const GrainRecord& g) {
-  s.push_back(g.s), u.push_back(g.u), force.push_back(Vec3{0, 0, 0});
+  s.push_back(g.s), u.push_back(g.u), force.push_back(g.force);
   radius.push_back(g.radius), mass.push_back(g.mass), gid.push_back(g.gid), species.push_back(g.species);
 }
 

@@ -14,9 +14,10 @@
 namespace phistar::engine::dem {
 
 /// Everything that travels with a grain when it changes owner or is copied as a ghost (trivially copyable, so
-/// it goes over MPI as bytes). Per-contact history (friction, later) will travel beside it keyed by partner gid.
+/// it goes over MPI as bytes). The force travels too: a restarted system migrates grains before its first step,
+/// which needs the saved forces. Per-contact history (friction, later) will travel beside it keyed by partner gid.
 struct GrainRecord {
-  Vec3 s, u;
+  Vec3 s, u, force;
   double radius, mass;
   std::int64_t gid;
   std::int32_t species;
@@ -33,8 +34,8 @@ struct DemParticles {
   std::size_t owned = 0;  ///< grains [0, owned) are owned, the rest ghosts
 
   std::size_t size() const { return s.size(); }
-  GrainRecord record(std::size_t i) const { return {s[i], u[i], radius[i], mass[i], gid[i], species[i], 0}; }
-  /// Appends a grain (force zeroed); the caller keeps `owned` right.
+  GrainRecord record(std::size_t i) const { return {s[i], u[i], force[i], radius[i], mass[i], gid[i], species[i], 0}; }
+  /// Appends a grain; the caller keeps `owned` right.
   void append(const GrainRecord& g);
   /// Keeps the grains for which keep(i) is true, in order, among the owned ones, and drops every ghost.
   template <typename Keep>

@@ -26,11 +26,48 @@ DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& do
   start(seed, &lengths);
 }
 
+DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options)
+    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin) {
+  restore(snapshot);
+}
+
+DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options, Domain& domain)
+    : domain_(&domain), options_(options), list_(options.skin) {
+  restore(snapshot);
+}
+
+void DemSystem::restore(const DemSnapshot& snapshot) {
+  for (const auto& g : snapshot.grains) p_.append(g);
+  p_.owned = p_.size();
+  cell_ = snapshot.cell;
+  time_ = snapshot.time, steps_ = snapshot.steps, cell_fixed_ = snapshot.cell_fixed;
+  phi_history_.assign(snapshot.phi_history.begin(), snapshot.phi_history.end());
+  set_up();
+  // The forces and sums of the saved step, not recomputed: they hold the strain rates of that step.
+  sums_.v = snapshot.sums;
+  stress_ = sums_.stress(cell_.volume());
+}
+
+DemSnapshot DemSystem::snapshot() const {
+  DemSnapshot s;
+  for (std::size_t i = 0; i < p_.owned; ++i) s.grains.push_back(p_.record(i));
+  s.cell = cell_;
+  s.time = time_, s.steps = steps_, s.cell_fixed = cell_fixed_;
+  s.phi_history.assign(phi_history_.begin(), phi_history_.end());
+  s.sums = sums_.v;
+  return s;
+}
+
 void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
   p_ = lengths ? particles_from(seed, *lengths, cell_) : particles_from(seed, cell_);
   domain_->broadcast(cell_.length);
   for (auto& u : p_.u)
     for (double& c : u) c *= options_.initial_velocity_scale;
+  set_up();
+  compute_forces();
+}
+
+void DemSystem::set_up() {
   double r_min = INFINITY, r_max = 0.0, m_min = INFINITY;
   FixedPoint sums[2] = {0, 0};  // solid volume, Σ d
   for (std::size_t i = 0; i < p_.owned; ++i) {
@@ -55,7 +92,6 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
     k = options_.law.tangent_stiffness(2.0 * r_min / std::pow(options_.law.stiffness, 2.0 / 3.0), r_eff);
   dt_ = options_.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
   redistribute();
-  compute_forces();
 }
 
 double DemSystem::packing_fraction() const { return solid_volume_ / cell_.volume(); }

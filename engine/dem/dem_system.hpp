@@ -17,6 +17,7 @@
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -70,6 +71,20 @@ struct EquilibriumCheck {
   bool equilibrated = false;
 };
 
+/// What a DemSystem needs to continue bit for bit (checkpoint / restart): one rank's owned grains with the forces of
+/// the last step (they were computed with mid-step velocities and the strain rates of that step, so they cannot be
+/// recomputed), and the global state — cell, clock, the controller's exact sums, the Φ history of the drift
+/// criterion. The grains of all ranks together are each grain once; the global part is the same on every rank.
+struct DemSnapshot {
+  std::vector<GrainRecord> grains;
+  PeriodicCell cell;
+  double time = 0.0;
+  std::uint64_t steps = 0;
+  bool cell_fixed = false;
+  std::vector<std::pair<double, double>> phi_history;
+  std::array<FixedPoint, GrainSums::kSize> sums{};
+};
+
 class DemSystem {
  public:
   /// One process, no decomposition.
@@ -78,6 +93,12 @@ class DemSystem {
   DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain);
   /// The same in an orthorhombic cell of these lengths (seed positions in [0, L_a); seed.box unused).
   DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain, const Vec3& lengths);
+  /// Continues a saved system (`snapshot` holds any share of the grains on each rank, e.g. a block of a checkpoint
+  /// file): the next step is bitwise the one the saved system would have taken, on any number of ranks.
+  DemSystem(const DemSnapshot& snapshot, DemOptions options, Domain& domain);
+  DemSystem(const DemSnapshot& snapshot, DemOptions options);  ///< the same on one process
+  /// This rank's part of the state (owned grains) and the global part. Not collective.
+  DemSnapshot snapshot() const;
 
   /// One velocity-Verlet step of grains and cell.
   void step();
@@ -117,6 +138,10 @@ class DemSystem {
   void update_strain_rates();
   void redistribute();
   void start(const HardSphereState& seed, const Vec3* lengths);
+  /// The set-up shared by every constructor once p_ and cell_ hold the owned grains: global sizes, time step, halo,
+  /// first distribution.
+  void set_up();
+  void restore(const DemSnapshot& snapshot);
 
   std::unique_ptr<Domain> own_domain_;  ///< the SerialDomain of the one-process constructor
   Domain* domain_;

@@ -187,3 +187,75 @@ TEST(Decomposition, TrajectoryIsBitwiseTheSameOnOneAndTwoRanksAndEveryGrainOwned
     EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), static_cast<std::int64_t>(r.owned));
   }
 }
+
+TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
+  // Checkpoint / restart at the engine level: 2 ranks run half the steps, save, and the saved state is continued
+  // on 2 ranks (grains all handed to rank 0, as from a file) and on one process; both end bitwise on the
+  // uninterrupted one-process run — even though the neighbour lists are rebuilt at other moments.
+  const auto world = Communicator::world();
+  DemOptions options;
+  options.initial_velocity_scale = 0.5;
+  options.max_strain_rate = 0.05;
+  const int steps = 2000, half = 1100;
+  DemSystem reference(dense_binary(), options);
+  for (int k = 0; k < steps; ++k) {
+    reference.step();
+    if (k % 250 == 0) reference.check();  // the Φ history is part of the state
+  }
+  const EquilibriumCheck ref_check = reference.check();
+  const auto& r = reference.particles();
+  std::map<std::int64_t, std::size_t> ref_index;
+  for (std::size_t i = 0; i < r.owned; ++i) ref_index[r.gid[i]] = i;
+  auto differences = [&](const DemSystem& dem) {
+    const auto& p = dem.particles();
+    std::int64_t different = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      const std::size_t j = ref_index.at(p.gid[i]);
+      different += differ(&p.s[i], &r.s[j], sizeof(Vec3)) + differ(&p.u[i], &r.u[j], sizeof(Vec3)) +
+                   differ(&p.force[i], &r.force[j], sizeof(Vec3));
+    }
+    return different + differ(dem.cell().length.data(), reference.cell().length.data(), sizeof(Vec3)) +
+           differ(dem.cell().strain_rate.data(), reference.cell().strain_rate.data(), sizeof(Vec3));
+  };
+
+  const auto partition = std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 2});
+  decomposition::MpiDomain domain(world, partition);
+  DemSystem first(on_first_rank(world), options, domain);
+  for (int k = 0; k < half; ++k) {
+    first.step();
+    if (k % 250 == 0) first.check();
+  }
+  DemSnapshot saved = first.snapshot();
+  // All grains to rank 0, as a restart from a file read on one rank would give them.
+  std::vector<std::byte> bytes(saved.grains.size() * sizeof(GrainRecord));
+  std::memcpy(bytes.data(), saved.grains.data(), bytes.size());
+  const auto all = world.gather(bytes);
+  DemSnapshot whole = saved;
+  whole.grains.resize(all.size() / sizeof(GrainRecord));
+  if (!all.empty()) std::memcpy(whole.grains.data(), all.data(), all.size());
+
+  DemSnapshot on_rank0 = whole;
+  if (world.rank() != 0) on_rank0.grains.clear();
+  decomposition::MpiDomain domain2(world, std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1}));
+  DemSystem again(on_rank0, options, domain2);
+  for (int k = half; k < steps; ++k) {
+    again.step();
+    if (k % 250 == 0) again.check();
+  }
+  const EquilibriumCheck c = again.check();
+  EXPECT_EQ(world.sum(differences(again)), 0) << "2 ranks → 2 ranks: the continued run differs";
+  EXPECT_EQ(c.rattlers, ref_check.rattlers);
+  EXPECT_EQ(differ(&c.phi_drift, &ref_check.phi_drift, sizeof(double)), 0);
+  EXPECT_EQ(again.steps(), reference.steps());
+  EXPECT_EQ(differ(&c.max_force, &ref_check.max_force, sizeof(double)), 0);
+
+  if (world.rank() == 0) {
+    DemSystem alone(whole, options);
+    for (int k = half; k < steps; ++k) {
+      alone.step();
+      if (k % 250 == 0) alone.check();
+    }
+    EXPECT_EQ(differences(alone), 0) << "2 ranks → 1 process: the continued run differs";
+    EXPECT_EQ(alone.time(), reference.time());
+  }
+}
