@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   run->add_option("--samples", samples, "number of samples M of the series (default: the job's [series] samples)")
       ->check(CLI::PositiveNumber)
       ->excludes(one);
+  bool resume = false;
+  run->add_flag("--resume", resume,
+                "continue an interrupted run in OUTDIR (finished samples kept, the others from their latest valid "
+                "checkpoint); an error if OUTDIR holds nothing to continue. A plain rerun continues the same way");
   std::optional<int> ranks_per_sample;
   run->add_option("--ranks-per-sample", ranks_per_sample,
                   "ensemble mode: groups of R ranks run different samples at once (R divides the rank count)");
@@ -59,7 +63,7 @@ int main(int argc, char** argv) {
   if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
     try {
-      return *run ? phistar::app::run_command(job, outdir, only_sample, samples, ranks_per_sample) : phistar::app::stats_command(state, stats_json);
+      return *run ? phistar::app::run_command(job, outdir, only_sample, samples, ranks_per_sample, resume) : phistar::app::stats_command(state, stats_json);
     } catch (const std::exception& e) {
       // Past the point where ranks agree on errors: one rank's failure would leave the others waiting.
       std::fprintf(stderr, "error (rank %d): %s\n", phistar::decomposition::Communicator::world().rank(), e.what());

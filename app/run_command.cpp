@@ -19,7 +19,7 @@
 
 #include "communicator.hpp"
 #include "dem/dem_system.hpp"
-#include "gather.hpp"
+#include "checkpoint.hpp"
 #include "metis_partition.hpp"
 #include "mpi_domain.hpp"
 #include "partition.hpp"
@@ -27,6 +27,7 @@
 #include "job.hpp"
 #include "job_error.hpp"
 #include "seed_command.hpp"
+#include "state_output.hpp"
 #include "statistics_report.hpp"
 
 namespace phistar::app {
@@ -45,22 +46,22 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-/// The partition of the job's choice, made on rank 0 from the seeded state and broadcast (METIS is not run
-/// on every rank: its result must be the same everywhere).
+/// The partition of the job's choice for a cell of these lengths. METIS weights come from every rank's share of
+/// the grains (`mine`: reduced positions in a unit box) and are summed; METIS runs on rank 0 only (its result must
+/// be the same everywhere) and is broadcast. The partition decides the speed, never the results.
 std::shared_ptr<const decomposition::Partition> make_partition(const io::Job& job, const decomposition::Communicator& comm,
-                                                               const engine::HardSphereState& seed) {
-  std::array<double, 4> geometry{seed.box, 0.0, 0.0, 0.0};  // box, largest diameter
-  for (double d : seed.diameter) geometry[1] = std::max(geometry[1], d);
-  comm.broadcast(geometry);
-  const engine::Vec3 lengths{geometry[0], geometry[0], geometry[0]};
+                                                               const engine::Vec3& lengths, double max_diameter,
+                                                               const engine::HardSphereState& mine, double min_diameter) {
   if (job.dem.partition == "grid")
     return std::make_shared<decomposition::RankGrid>(decomposition::RankGrid::dims_for(comm.size(), lengths));
-  const auto blocks = decomposition::block_grid(lengths, geometry[1] + job.dem.options.skin);
-  std::vector<std::int32_t> owners(static_cast<std::size_t>(blocks[0]) * blocks[1] * blocks[2], 0);
+  const auto blocks = decomposition::block_grid(lengths, max_diameter + job.dem.options.skin);
+  std::vector<std::int64_t> work = decomposition::block_work(mine, blocks, min_diameter);
+  comm.sum(std::span<std::int64_t>(work));
+  std::vector<std::int32_t> owners(work.size(), 0);
   std::int32_t failed = 0;
   if (comm.rank() == 0) {
     try {
-      const auto part = decomposition::metis_partition(blocks, decomposition::block_work(seed, blocks), comm.size());
+      const auto part = decomposition::metis_partition(blocks, work, comm.size());
       std::copy(part.owners().begin(), part.owners().end(), owners.begin());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
@@ -80,75 +81,126 @@ int shared_status(const decomposition::Communicator& comm, int status) {
   return s;
 }
 
-/// One sample: seeding (rank 0), scatter, DEM to equilibrium, statistics, outputs in `dir` (rank 0). Collective.
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// One sample: seeding (rank 0) and scatter — or the latest valid checkpoint of the sample —, DEM to equilibrium
+/// with checkpoints, statistics, outputs in `dir` (written by all ranks together). Collective.
 /// Returns 0 (equilibrated), 3 (time cap), 2 (bad input) or 1; `result` (rank 0) is what result.json holds.
 int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const fs::path& dir, std::uint64_t sample,
                const decomposition::Communicator& comm, nlohmann::ordered_json& result) {
   const auto wall0 = std::chrono::steady_clock::now();
   const bool root = comm.rank() == 0;
   int status = 0;
-  // The serial LS stage on rank 0.
+  std::optional<Restart> restart = find_checkpoint(dir, comm, job, sample);
   engine::SeedReport seed;
-  if (root) {
-    status = seed_stage(job, sample, seed);
-    if (status == 0) {
-      std::printf("phistar run: %s (sample %llu, %d rank%s)\n", job.name.c_str(), static_cast<unsigned long long>(sample),
-                  comm.size(), comm.size() > 1 ? "s" : "");
-      print_seed_summary(job, seed);
+  SeedSummary summary;
+  double wall_before = 0.0;
+  if (!restart) {  // the serial LS stage on rank 0
+    if (root) {
+      status = seed_stage(job, sample, seed);
+      if (status == 0) {
+        std::printf("phistar run: %s (sample %llu, %d rank%s)\n", job.name.c_str(), static_cast<unsigned long long>(sample),
+                    comm.size(), comm.size() > 1 ? "s" : "");
+        print_seed_summary(job, seed);
+      }
     }
+    if ((status = shared_status(comm, status)) != 0) return status;
+    summary = {seed.packing_fraction, seed.collisions_per_particle, seed.growth_rate};
+  } else {
+    summary = restart->seed;
+    wall_before = restart->wall_seconds;
+    if (root)
+      std::printf("phistar run: %s (sample %llu, %d rank%s): continuing from %s (tau %.1f, %llu steps)\n", job.name.c_str(),
+                  static_cast<unsigned long long>(sample), comm.size(), comm.size() > 1 ? "s" : "",
+                  fs::path(restart->file).filename().c_str(), restart->snapshot.time,
+                  static_cast<unsigned long long>(restart->snapshot.steps));
   }
-  if ((status = shared_status(comm, status)) != 0) return status;
 
+  // The partition, from this rank's share of the grains (all on rank 0 after seeding; a gid block after a restart).
+  engine::HardSphereState mine;
+  engine::Vec3 lengths{seed.state.box, seed.state.box, seed.state.box};
+  if (restart) {
+    lengths = restart->snapshot.cell.length;
+    mine.box = 1.0;
+    for (const auto& g : restart->snapshot.grains) mine.position.push_back(g.s), mine.diameter.push_back(2.0 * g.radius);
+  } else if (root) {
+    mine.box = seed.state.box, mine.position = seed.state.position, mine.diameter = seed.state.diameter;
+  }
+  comm.broadcast(lengths);
+  double d_max = 0.0, d_min = INFINITY;
+  for (double d : mine.diameter) d_max = std::max(d_max, d), d_min = std::min(d_min, d);
+  d_max = comm.max(d_max), d_min = comm.min(d_min);
   std::shared_ptr<const decomposition::Partition> partition;
   try {
-    partition = make_partition(job, comm, seed.state);
+    partition = make_partition(job, comm, lengths, d_max, mine, d_min);
   } catch (const std::exception&) {
     return 1;
   }
+  mine = {};
   decomposition::MpiDomain domain(comm, partition);
   std::optional<engine::dem::DemSystem> system;
   try {
-    system.emplace(seed.state, options, domain);
+    if (restart) system.emplace(restart->snapshot, options, domain);
+    else system.emplace(seed.state, options, domain);
   } catch (const std::invalid_argument& e) {  // thrown on every rank alike (global quantities): a job problem
     if (root) std::fprintf(stderr, "error: %s: %s\n", job.file.c_str(), e.what());
     return kBadInput;
   }
   engine::dem::DemSystem& dem = *system;
   seed.state = {};  // scattered: rank 0 no longer needs the whole state
+  restart.reset();
   const double interval = job.dem.progress_interval, cap = job.dem.max_time;
   if (root)
     std::printf("  dem         %s contacts, kappa = %g, dt = %.3g tau; %s; progress every %g tau, cap %g tau\n",
                 options.law.model == engine::dem::ContactModel::hertz ? "Hertz" : "linear", job.dem.stiffness_level,
                 dem.time_step(), partition->describe().c_str(), interval, cap);
   const auto dem0 = std::chrono::steady_clock::now();
-  engine::dem::EquilibriumCheck c = dem.check();
+  const double tau0 = dem.time();
+  // A restart continues exactly where the checkpoint was taken: between two progress intervals, after a check.
+  engine::dem::EquilibriumCheck c;
+  if (dem.steps() == 0) c = dem.check();
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  std::uint64_t last_checkpoint_steps = dem.steps();
   while (!c.equilibrated && dem.time() < cap) {
     c = dem.run_until(std::min(dem.time() + interval, cap));
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem0).count();
+    const double elapsed = seconds_since(dem0);
     if (root) {
       std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
                   "(%.0f s; at most %.0f s more to the cap)\n",
                   dem.time(), dem.packing_fraction(), c.stress_error, c.kinetic_per_grain, c.max_force, c.rattlers,
-                  elapsed, elapsed / dem.time() * (cap - dem.time()));
+                  elapsed, elapsed / (dem.time() - tau0) * (cap - dem.time()));
       std::fflush(stdout);
+    }
+    if (c.equilibrated || dem.time() >= cap) break;
+    // Due by rank 0's clock (the ranks' clocks differ), taken by all.
+    const auto& out = job.output;
+    int due = (out.checkpoint_minutes > 0.0 && seconds_since(last_checkpoint) >= 60.0 * out.checkpoint_minutes) ||
+              (out.checkpoint_steps > 0 && dem.steps() - last_checkpoint_steps >= static_cast<std::uint64_t>(out.checkpoint_steps));
+    if (shared_status(comm, due)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      write_checkpoint(dir, comm, dem, job, sample, summary, wall_before + seconds_since(wall0));
+      if (root) std::printf("  checkpoint  at %llu steps (%.2f s)\n", static_cast<unsigned long long>(dem.steps()), seconds_since(t0));
+      last_checkpoint = std::chrono::steady_clock::now();
+      last_checkpoint_steps = dem.steps();
     }
   }
 
   std::vector<double> sensitivity;
   const engine::dem::NetworkStatistics stats = dem.statistics(&sensitivity);
-  const auto contacts = decomposition::gather_contacts(comm, dem);
-  io::StateFile f;
-  f.state = decomposition::gather_state(comm, dem);
-  f.grain_values["volume_sensitivity"] = decomposition::gather_values(comm, dem, sensitivity);
-  if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
+  StateOutput out;
+  out.contacts = dem.contacts();
+  out.grain_values["volume_sensitivity"] = sensitivity;
   const std::size_t n = dem.grains();
-  const double z = 2.0 * static_cast<double>(contacts.size()) / static_cast<double>(n);
+  const auto contact_count = static_cast<std::size_t>(comm.sum(static_cast<std::int64_t>(out.contacts.size())));
+  const double z = 2.0 * static_cast<double>(contact_count) / static_cast<double>(n);
   const double z_star = n > c.rattlers ? 2.0 * static_cast<double>(c.contacts) / static_cast<double>(n - c.rattlers) : 0.0;
   const double rattler_fraction = static_cast<double>(c.rattlers) / static_cast<double>(n);
   const double pressure = dem.stress().trace() / 3.0;
 
-  f.edges = dem.cell().length;
-  for (const auto& k : contacts) f.contact_pairs.push_back({k.a, k.b}), f.contact_force.push_back(k.force);
+  // The shared part of final.h5, the same on every rank (global values).
+  io::StateFile f;
   f.job_text = job.to_toml();
   f.observables = {{"packing_fraction", dem.packing_fraction()}, {"pressure", pressure},
                    {"equilibrated", c.equilibrated ? 1.0 : 0.0}, {"time", dem.time()},
@@ -162,7 +214,16 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   f.ranks = comm.size();
   for (int a = 0; a < 3; ++a)  // the cell's last strain rates: they enter the viscous forces (phistar stats)
     f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  int written = 1;
+  try {
+    write_dem_state((dir / "final.h5").string(), comm, dem, std::move(f), out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error (rank %d): %s\n", comm.rank(), e.what());
+    written = 0;
+  }
+  if (comm.any(!written)) return 1;
+  if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
+  const double wall = wall_before + seconds_since(wall0);
   nlohmann::ordered_json species = nlohmann::ordered_json::array();
   const auto& comp = job.system.composition;
   for (std::size_t k = 0; k < comp.species.size(); ++k)
@@ -186,16 +247,16 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
        {{"max_unbalanced_force", c.max_force}, {"stress_error", c.stress_error},
         {"kinetic_per_grain", c.kinetic_per_grain}, {"phi_drift", c.phi_drift}}},
       {"seed",
-       {{"phi1", seed.packing_fraction}, {"collisions_per_grain", seed.collisions_per_particle},
-        {"growth_rate", seed.growth_rate}}},
+       {{"phi1", summary.phi1}, {"collisions_per_grain", summary.collisions_per_grain},
+        {"growth_rate", summary.growth_rate}}},
       {"statistics", statistics_json(stats)}};
   try {
-    io::write_state_file((dir / "final.h5").string(), f);
     write_text_atomically(dir / "result.json", result.dump(2) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
+  remove_checkpoints(dir);  // the sample is finished: its outputs say everything
   print_statistics(stats);
   std::printf("  result      Phi* = %.6f   z* = %.3f   rattlers = %.2f %%   (%s after %.1f tau, %llu steps, %.1f s)\n",
               dem.packing_fraction(), z_star, 100.0 * rattler_fraction,
@@ -395,7 +456,7 @@ std::string sweep_csv(const std::vector<io::Job>& jobs, const std::vector<std::v
 }  // namespace
 
 int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
-                std::optional<std::int64_t> samples_override, std::optional<int> ranks_per_sample) {
+                std::optional<std::int64_t> samples_override, std::optional<int> ranks_per_sample, bool resume) {
   const auto world = decomposition::Communicator::world();
   const bool world_root = world.rank() == 0;
   // Rank 0 validates the job (every series of a sweep), then hands every rank the resolved jobs.
@@ -409,6 +470,11 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
         throw std::runtime_error("--ranks-per-sample " + std::to_string(per_sample) + " must divide the " +
                                  std::to_string(world.size()) + " ranks of the run");
       jobs = io::load_jobs(job_path);
+      if (resume) {
+        std::error_code ec;
+        const bool something = fs::is_directory(outdir, ec) && !fs::is_empty(outdir, ec);
+        if (!something) throw std::runtime_error("--resume: " + outdir + " holds no earlier run to continue");
+      }
       for (const auto& job : jobs) job.dem_options(), resolved.push_back(job.to_toml());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());

@@ -18,7 +18,9 @@ namespace phistar::app {
 /// marked so); 2 bad input; 1 other failure.
 /// Ensemble mode: with `ranks_per_sample` R (dividing the K ranks), K/R groups run different samples at once,
 /// each on its own R ranks — the same results as one after the other, bit for bit.
+/// Each sample takes a checkpoint as [output] asks and continues from its latest valid one when rerun (on any number
+/// of ranks, bit for bit). `resume`: OUTDIR must already hold outputs of a run (else exit 2).
 int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
-                std::optional<std::int64_t> samples, std::optional<int> ranks_per_sample);
+                std::optional<std::int64_t> samples, std::optional<int> ranks_per_sample, bool resume);
 
 }  // namespace phistar::app

@@ -118,6 +118,10 @@ std::int64_t Communicator::sum(std::int64_t value) const {
   return out;
 }
 
+void Communicator::sum(std::span<std::int64_t> values) const {
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_INT64_T, MPI_SUM, as_comm(comm_));
+}
+
 void Communicator::sum(std::span<engine::dem::FixedPoint> values) const {
   if (size_ == 1 || values.empty()) return;
   static_assert(sizeof(engine::dem::FixedPoint) == 16);

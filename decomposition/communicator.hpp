@@ -35,6 +35,8 @@ class Communicator {
   Communicator split(int colour) const;
   int rank() const { return rank_; }
   int size() const { return size_; }
+  /// The MPI_Comm, opaque, for libraries that take one (parallel HDF5's MPI-IO driver in io/).
+  void* native() const { return comm_; }
   void barrier() const;
   /// Not collective: ends every process of the job (MPI_Abort), for an error only one rank has seen.
   [[noreturn]] void abort(int code) const;
@@ -46,6 +48,7 @@ class Communicator {
   void broadcast(std::span<std::int32_t> values, int root = 0) const;
   /// Exact sums, identical on every rank.
   std::int64_t sum(std::int64_t value) const;
+  void sum(std::span<std::int64_t> values) const;  ///< element-wise, in place
   void sum(std::span<engine::dem::FixedPoint> values) const;
   double max(double value) const;
   double min(double value) const;

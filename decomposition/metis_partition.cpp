@@ -16,10 +16,11 @@ std::array<int, 3> block_grid(const Vec3& lengths, double min_side) {
   return b;
 }
 
-std::vector<std::int64_t> block_work(const engine::HardSphereState& state, const std::array<int, 3>& blocks) {
+std::vector<std::int64_t> block_work(const engine::HardSphereState& state, const std::array<int, 3>& blocks,
+                                     double d_min) {
   std::vector<std::int64_t> work(static_cast<std::size_t>(blocks[0]) * blocks[1] * blocks[2], 0);
   if (state.size() == 0) return work;
-  const double d_min = *std::min_element(state.diameter.begin(), state.diameter.end());
+  if (d_min <= 0.0) d_min = *std::min_element(state.diameter.begin(), state.diameter.end());
   for (std::size_t i = 0; i < state.size(); ++i) {
     std::size_t b = 0;
     for (int k = 0; k < 3; ++k) {

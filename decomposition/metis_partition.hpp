@@ -18,8 +18,10 @@ namespace phistar::decomposition {
 std::array<int, 3> block_grid(const Vec3& lengths, double min_side);
 
 /// Work estimate per block: Σ over its grains of (d / d_min)², the relative number of neighbours a grain of
-/// diameter d has in a dense packing (its surface), plus 1 for its own integration.
-std::vector<std::int64_t> block_work(const engine::HardSphereState& state, const std::array<int, 3>& blocks);
+/// diameter d has in a dense packing (its surface), plus 1 for its own integration. `d_min` 0: the state's
+/// smallest diameter (give the global one when `state` is a share of the grains).
+std::vector<std::int64_t> block_work(const engine::HardSphereState& state, const std::array<int, 3>& blocks,
+                                     double d_min = 0.0);
 
 /// Partitions the block grid into `ranks` parts balancing `work` (load imbalance tolerance 3 %).
 BlockPartition metis_partition(const std::array<int, 3>& blocks, const std::vector<std::int64_t>& work, int ranks);

@@ -2,8 +2,10 @@
 #include "h5md_file.hpp"
 
 #include <hdf5.h>
+#include <mpi.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -41,13 +43,41 @@ Handle group(hid_t parent, const char* name) {
   return Handle(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, std::string("create group ") + name);
 }
 
-void write_dataset(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, const std::vector<hsize_t>& dims,
-                   const void* data) {
-  Handle space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-               H5Sclose, "create dataspace");
+/// Where this process's data goes: its grain rows and contact rows, the transfer mode, whether it writes the shared
+/// part. A serial write is the one process holding everything.
+struct Target {
+  hid_t dxpl = H5P_DEFAULT;
+  bool first = true;
+  hsize_t first_row = 0, rows = 0, total_rows = 0, first_contact = 0, contacts = 0, total_contacts = 0;
+};
+
+/// A dataset of `total` rows of `cols` values (cols 0: 1-D, total 0 with cols 0: a scalar), of which this process
+/// writes rows [first, first + count) from `data` (count may be 0: it still takes part in the collective calls).
+void write_rows(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, hsize_t total, hsize_t cols,
+                hsize_t first, hsize_t count, const void* data, const Target& t, bool scalar = false) {
+  const hsize_t dims[2] = {total, cols};
+  const int rank = cols ? 2 : 1;
+  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace");
   Handle set(H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
              std::string("create dataset ") + name);
-  check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), std::string("write dataset ") + name);
+  Handle file_space(H5Dget_space(set), H5Sclose, "get dataspace");
+  const hsize_t start[2] = {first, 0}, extent[2] = {std::max<hsize_t>(count, 1), cols};
+  Handle mem(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, extent, nullptr), H5Sclose, "create dataspace");
+  if (count == 0) {
+    check(H5Sselect_none(file_space), "select nothing");
+    check(H5Sselect_none(mem), "select nothing");
+  } else if (!scalar) {
+    const hsize_t block[2] = {count, cols};
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, block, nullptr), "select rows");
+  }
+  check(H5Dwrite(set, mem_type, mem, file_space, t.dxpl, data), std::string("write dataset ") + name);
+}
+
+/// A dataset of the shared part: written by the first process, the others take part with nothing.
+void write_dataset(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, const std::vector<hsize_t>& dims,
+                   const void* data, const Target& t) {
+  if (dims.empty()) return write_rows(parent, name, mem_type, file_type, 0, 0, 0, t.first ? 1 : 0, data, t, true);
+  write_rows(parent, name, mem_type, file_type, dims[0], dims.size() > 1 ? dims[1] : 0, 0, t.first ? dims[0] : 0, data, t);
 }
 
 void write_string_attribute(hid_t obj, const char* name, const std::string& value) {
@@ -66,12 +96,12 @@ void write_int_attribute(hid_t obj, const char* name, const std::vector<int>& va
   check(H5Awrite(attr, H5T_NATIVE_INT, values.data()), std::string("write attribute ") + name);
 }
 
-void write_string_dataset(hid_t parent, const char* name, const std::string& value) {
+/// A fixed-length UTF-8 string (parallel HDF5 cannot write variable-length data collectively; h5py reads both).
+void write_string_dataset(hid_t parent, const char* name, const std::string& value, const Target& t) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
-  check(H5Tset_size(type, H5T_VARIABLE), "size string type");
+  check(H5Tset_size(type, value.size() + 1), "size string type");
   check(H5Tset_cset(type, H5T_CSET_UTF8), "set UTF-8");
-  const char* p = value.c_str();
-  write_dataset(parent, name, type, type, {}, &p);
+  write_rows(parent, name, type, type, 0, 0, 0, t.first ? 1 : 0, value.c_str(), t, true);
 }
 
 // ----------------------------------------------------------------- reading
@@ -98,6 +128,7 @@ std::vector<T> read_vector(hid_t file, const std::string& path, hid_t mem_type, 
   const hsize_t n = extent(set, rank, path, file_name);
   if (expect != 0 && n != expect) throw std::runtime_error(file_name + ": " + path + " has the wrong length");
   std::vector<T> v(static_cast<std::size_t>(n) * (rank == 2 ? 3 : 1));
+  if (v.empty()) return v;
   check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + path);
   return v;
 }
@@ -115,6 +146,13 @@ T read_scalar(hid_t file, const std::string& path, hid_t mem_type, const std::st
 std::string read_string_dataset(hid_t file, const std::string& path, const std::string& file_name) {
   Handle set = open_dataset(file, path, file_name);
   Handle type(H5Dget_type(set), H5Tclose, "get type");
+  if (H5Tget_class(type) != H5T_STRING) throw std::runtime_error(file_name + ": " + path + " is not a string");
+  if (H5Tis_variable_str(type) <= 0) {  // fixed length (phistar ≥ 0.4 writes these)
+    std::string s(H5Tget_size(type), '\0');
+    check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()), "read " + path);
+    s.resize(s.find('\0') == std::string::npos ? s.size() : s.find('\0'));
+    return s;
+  }
   char* p = nullptr;
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
   check(H5Tset_size(mem, H5T_VARIABLE), "size string type");
@@ -124,6 +162,41 @@ std::string read_string_dataset(hid_t file, const std::string& path, const std::
   Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
   H5Dvlen_reclaim(mem, space, H5P_DEFAULT, &p);
   return s;
+}
+
+/// Rows [first, first + count) of a 1-D or 2-D (…×cols) dataset.
+template <typename T>
+std::vector<T> read_rows(hid_t file, const std::string& path, hid_t mem_type, hsize_t total, int rank, hsize_t first,
+                         hsize_t count, const std::string& file_name) {
+  Handle set = open_dataset(file, path, file_name);
+  Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
+  hsize_t dims[2] = {0, 0};
+  if (H5Sget_simple_extent_ndims(space) != rank) throw std::runtime_error(file_name + ": " + path + " has the wrong rank");
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (dims[0] != total) throw std::runtime_error(file_name + ": " + path + " has the wrong length");
+  const hsize_t cols = rank == 2 ? dims[1] : 1;
+  std::vector<T> v(static_cast<std::size_t>(count * cols));
+  if (count == 0) return v;
+  const hsize_t start[2] = {first, 0}, block[2] = {count, cols};
+  check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, block, nullptr), "select rows of " + path);
+  Handle mem(H5Screate_simple(rank, block, nullptr), H5Sclose, "create dataspace");
+  check(H5Dread(set, mem_type, mem, space, H5P_DEFAULT, v.data()), "read " + path);
+  return v;
+}
+
+/// Names of the members of a group (empty when the group is absent).
+std::vector<std::string> members(hid_t file, const char* group_path) {
+  std::vector<std::string> out;
+  if (H5Lexists(file, group_path, H5P_DEFAULT) <= 0) return out;
+  Handle g(H5Gopen2(file, group_path, H5P_DEFAULT), H5Gclose, std::string("open ") + group_path);
+  H5G_info_t info;
+  check(H5Gget_info(g, &info), std::string("list ") + group_path);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    char name[256];
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+    out.emplace_back(name);
+  }
+  return out;
 }
 
 std::vector<double> flatten(const std::vector<engine::Vec3>& v) {
@@ -149,12 +222,31 @@ void check_writable(const std::string& path) {
   if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error(path + ": output directory " + dir.string() + " is not writable");
 }
 
-void write_state_file(const std::string& path, const StateFile& f) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+void write_state_file(const std::string& path, const StateFile& f, const FileSlice* slice) {
+  const bool parallel = slice != nullptr;
+  const MPI_Comm comm = parallel ? reinterpret_cast<MPI_Comm>(slice->mpi_comm) : MPI_COMM_NULL;
+  // The temporary name must be the same on every writer.
+  const std::string tmp = parallel ? path + ".tmp" : path + ".tmp." + std::to_string(getpid());
   const auto& s = f.state;
-  const hsize_t n = s.size();
+  Target t;
+  t.rows = s.size();
+  t.total_rows = parallel ? slice->total_rows : t.rows;
+  t.first_row = parallel ? slice->first_row : 0;
+  t.contacts = f.contact_pairs.size();
+  t.total_contacts = parallel ? slice->total_contacts : t.contacts;
+  t.first_contact = parallel ? slice->first_contact : 0;
+  t.first = parallel ? slice->first : true;
+  if (f.contact_force.size() != t.contacts) throw std::runtime_error(path + ": one normal force per contact pair");
+  bool written = false;
   try {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create " + tmp);
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
+    Handle dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create transfer list");
+    if (parallel) {
+      check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "use MPI-IO");
+      check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE), "use collective transfers");
+    }
+    t.dxpl = dxpl;
+    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose, "create " + tmp);
     {
       Handle h5md = group(file, "h5md");
       write_int_attribute(h5md, "version", {1, 1});
@@ -180,88 +272,166 @@ void write_state_file(const std::string& path, const StateFile& f) {
       }
       const double edges[3] = {f.edges[0] > 0.0 ? f.edges[0] : s.box, f.edges[1] > 0.0 ? f.edges[1] : s.box,
                                f.edges[2] > 0.0 ? f.edges[2] : s.box};
-      write_dataset(box, "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {3}, edges);
+      write_dataset(box, "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {3}, edges, t);
+      auto rows = [&](const char* name, hid_t mem, hid_t file_type, hsize_t cols, const void* data) {
+        write_rows(all, name, mem, file_type, t.total_rows, cols, t.first_row, t.rows, data, t);
+      };
       const auto pos = flatten(s.position), vel = flatten(s.velocity);
-      write_dataset(all, "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n, 3}, pos.data());
-      write_dataset(all, "velocity", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n, 3}, vel.data());
-      write_dataset(all, "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n}, s.diameter.data());
-      write_dataset(all, "species", H5T_NATIVE_INT32, H5T_STD_I32LE, {n}, s.species.data());
-      write_dataset(all, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, {n}, s.id.data());
+      rows("position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 3, pos.data());
+      rows("velocity", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 3, vel.data());
+      rows("diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, s.diameter.data());
+      rows("species", H5T_NATIVE_INT32, H5T_STD_I32LE, 0, s.species.data());
+      rows("id", H5T_NATIVE_INT64, H5T_STD_I64LE, 0, s.id.data());
       for (const auto& [name, values] : f.grain_values) {
-        if (values.size() != n) throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " values for " + std::to_string(n) + " grains");
-        write_dataset(all, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n}, values.data());
+        if (values.size() != t.rows)
+          throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " values for " +
+                                   std::to_string(t.rows) + " grains");
+        rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, values.data());
+      }
+      for (const auto& [name, values] : f.grain_vectors) {
+        if (values.size() != t.rows)
+          throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " vectors for " +
+                                   std::to_string(t.rows) + " grains");
+        const auto flat = flatten(values);
+        rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 3, flat.data());
       }
     }
-    if (!f.contact_pairs.empty()) {
+    if (t.total_contacts > 0) {
       Handle contacts = group(file, "contacts");
-      const hsize_t nc = f.contact_pairs.size();
-      write_dataset(contacts, "pairs", H5T_NATIVE_INT64, H5T_STD_I64LE, {nc, 2}, f.contact_pairs.data());
-      write_dataset(contacts, "normal_force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {nc}, f.contact_force.data());
+      write_rows(contacts, "pairs", H5T_NATIVE_INT64, H5T_STD_I64LE, t.total_contacts, 2, t.first_contact, t.contacts,
+                 f.contact_pairs.data(), t);
+      write_rows(contacts, "normal_force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, t.total_contacts, 0, t.first_contact,
+                 t.contacts, f.contact_force.data(), t);
     }
     {
       Handle obs = group(file, "observables");
       for (const auto& [name, value] : f.observables)
-        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, &value);
+        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, &value, t);
       for (const auto& [name, values] : f.observable_arrays)
-        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()}, values.data());
+        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()}, values.data(), t);
     }
     {
       Handle par = group(file, "parameters");
-      write_string_dataset(par, "job", f.job_text);
-      write_string_dataset(par, "phistar_version", kVersion);
+      write_string_dataset(par, "job", f.job_text, t);
+      write_string_dataset(par, "phistar_version", kVersion, t);
       const int ranks = f.ranks;
-      write_dataset(par, "ranks", H5T_NATIVE_INT, H5T_STD_I32LE, {}, &ranks);
+      write_dataset(par, "ranks", H5T_NATIVE_INT, H5T_STD_I32LE, {}, &ranks, t);
+    }
+    if (!f.checkpoint_values.empty() || !f.checkpoint_integers.empty()) {
+      Handle cp = group(file, "checkpoint");
+      for (const auto& [name, values] : f.checkpoint_values)
+        write_dataset(cp, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()}, values.data(), t);
+      for (const auto& [name, values] : f.checkpoint_integers)
+        write_dataset(cp, name.c_str(), H5T_NATIVE_INT64, H5T_STD_I64LE, {values.size()}, values.data(), t);
     }
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + tmp);
+    written = true;
   } catch (...) {
-    std::remove(tmp.c_str());
+    if (t.first) std::remove(tmp.c_str());
     throw;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  // Every writer has closed the file: the first renames it into place, and no one returns before it is there.
+  int renamed = 1;
+  if (written && t.first && std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the finished temporary file into place");
+    renamed = 0;
   }
+  if (parallel) MPI_Bcast(&renamed, 1, MPI_INT, 0, comm);
+  if (!renamed) throw std::runtime_error(path + ": cannot rename the finished temporary file into place");
 }
 
-StateFile read_state_file(const std::string& path) {
-  H5E_auto2_t old_func;
-  void* old_data;
-  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our messages, not HDF5's stack dump
-  struct Restore {
-    H5E_auto2_t f;
-    void* d;
-    ~Restore() { H5Eset_auto2(H5E_DEFAULT, f, d); }
-  } restore{old_func, old_data};
-  const hid_t raw = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (raw < 0) throw std::runtime_error(path + ": cannot open as an HDF5 file");
-  Handle file(raw, H5Fclose, "open " + path);
+namespace {
+/// Opens a state file for reading, HDF5's own error printing silenced for the lifetime of the object.
+class Reader {
+ public:
+  explicit Reader(const std::string& path) : path_(path) {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our messages, not HDF5's stack dump
+    file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file_ < 0) {
+      H5Eset_auto2(H5E_DEFAULT, func_, data_);
+      throw std::runtime_error(path + ": cannot open as an HDF5 file");
+    }
+  }
+  ~Reader() {
+    H5Fclose(file_);
+    H5Eset_auto2(H5E_DEFAULT, func_, data_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  operator hid_t() const { return file_; }
+
+ private:
+  std::string path_;
+  hid_t file_ = -1;
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+hsize_t grain_rows(hid_t file, const std::string& path) {
+  Handle set = open_dataset(file, "/particles/all/diameter", path);
+  return extent(set, 1, "/particles/all/diameter", path);
+}
+
+/// The shared part and grain rows [first, first + count) (all of them when count is −1).
+StateFile read_state(const std::string& path, hsize_t first, hsize_t count, bool all_rows) {
+  Reader file(path);
   StateFile f;
   auto& s = f.state;
   const auto edges = read_vector<double>(file, "/particles/all/box/edges", H5T_NATIVE_DOUBLE, 3, 1, path);
   f.edges = {edges[0], edges[1], edges[2]};
   s.box = edges[0];  // a DEM state's cell is orthorhombic: f.edges has the three lengths
-  s.diameter = read_vector<double>(file, "/particles/all/diameter", H5T_NATIVE_DOUBLE, 0, 1, path);
-  const hsize_t n = s.diameter.size();
-  s.position = unflatten(read_vector<double>(file, "/particles/all/position", H5T_NATIVE_DOUBLE, n, 2, path));
-  s.velocity = unflatten(read_vector<double>(file, "/particles/all/velocity", H5T_NATIVE_DOUBLE, n, 2, path));
-  s.species = read_vector<std::int32_t>(file, "/particles/all/species", H5T_NATIVE_INT32, n, 1, path);
-  s.id = read_vector<std::int64_t>(file, "/particles/all/id", H5T_NATIVE_INT64, n, 1, path);
+  const hsize_t n = grain_rows(file, path);
+  if (all_rows) first = 0, count = n;
+  if (first + count > n) throw std::runtime_error(path + ": has " + std::to_string(n) + " grains, fewer than asked for");
+  const std::string at = "/particles/all/";
+  s.diameter = read_rows<double>(file, at + "diameter", H5T_NATIVE_DOUBLE, n, 1, first, count, path);
+  s.position = unflatten(read_rows<double>(file, at + "position", H5T_NATIVE_DOUBLE, n, 2, first, count, path));
+  s.velocity = unflatten(read_rows<double>(file, at + "velocity", H5T_NATIVE_DOUBLE, n, 2, first, count, path));
+  s.species = read_rows<std::int32_t>(file, at + "species", H5T_NATIVE_INT32, n, 1, first, count, path);
+  s.id = read_rows<std::int64_t>(file, at + "id", H5T_NATIVE_INT64, n, 1, first, count, path);
+  if (!all_rows) {  // every extra per-grain dataset
+    for (const auto& name : members(file, "/particles/all")) {
+      if (name == "box" || name == "diameter" || name == "position" || name == "velocity" || name == "species" || name == "id")
+        continue;
+      Handle set = open_dataset(file, at + name, path);
+      Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
+      if (H5Sget_simple_extent_ndims(space) == 2)
+        f.grain_vectors[name] = unflatten(read_rows<double>(file, at + name, H5T_NATIVE_DOUBLE, n, 2, first, count, path));
+      else f.grain_values[name] = read_rows<double>(file, at + name, H5T_NATIVE_DOUBLE, n, 1, first, count, path);
+    }
+  }
   f.job_text = read_string_dataset(file, "/parameters/job", path);
   f.ranks = read_scalar<int>(file, "/parameters/ranks", H5T_NATIVE_INT, path);
-  Handle obs(H5Gopen2(file, "/observables", H5P_DEFAULT), H5Gclose, "open /observables");
-  H5G_info_t info;
-  check(H5Gget_info(obs, &info), "list /observables");
-  for (hsize_t k = 0; k < info.nlinks; ++k) {
-    char name[256];
-    H5Lget_name_by_idx(obs, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
-    const std::string at = std::string("/observables/") + name;
-    Handle set = open_dataset(file, at, path);
+  if (H5Lexists(file, "/observables", H5P_DEFAULT) <= 0) throw std::runtime_error(path + ": not a phistar state file: missing /observables");
+  for (const auto& name : members(file, "/observables")) {
+    const std::string obs = "/observables/" + name;
+    Handle set = open_dataset(file, obs, path);
     Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
-    if (H5Sget_simple_extent_type(space) == H5S_SCALAR) f.observables[name] = read_scalar<double>(file, at, H5T_NATIVE_DOUBLE, path);
-    else f.observable_arrays[name] = read_vector<double>(file, at, H5T_NATIVE_DOUBLE, 0, 1, path);
+    if (H5Sget_simple_extent_type(space) == H5S_SCALAR) f.observables[name] = read_scalar<double>(file, obs, H5T_NATIVE_DOUBLE, path);
+    else f.observable_arrays[name] = read_vector<double>(file, obs, H5T_NATIVE_DOUBLE, 0, 1, path);
+  }
+  for (const auto& name : members(file, "/checkpoint")) {
+    const std::string cp = "/checkpoint/" + name;
+    Handle set = open_dataset(file, cp, path);
+    Handle type(H5Dget_type(set), H5Tclose, "get type");
+    if (H5Tget_class(type) == H5T_INTEGER)
+      f.checkpoint_integers[name] = read_vector<std::int64_t>(file, cp, H5T_NATIVE_INT64, 0, 1, path);
+    else f.checkpoint_values[name] = read_vector<double>(file, cp, H5T_NATIVE_DOUBLE, 0, 1, path);
   }
   return f;
+}
+}  // namespace
+
+StateFile read_state_file(const std::string& path) { return read_state(path, 0, 0, true); }
+
+StateFile read_state_rows(const std::string& path, std::uint64_t first_row, std::uint64_t rows) {
+  return read_state(path, first_row, rows, false);
+}
+
+std::uint64_t state_file_rows(const std::string& path) {
+  Reader file(path);
+  return grain_rows(file, path);
 }
 
 }  // namespace phistar::io

@@ -336,6 +336,16 @@ void read_series(const toml::table& root, Job& job) {
   if (m) job.series.samples = *m;
 }
 
+void read_output(const toml::table& root, Job& job) {
+  Section s = section(root, "output", job);
+  if (!s.present()) return;
+  const auto minutes = s.number("checkpoint_minutes", 0.0, 1e6, false, false, "wall-clock minutes between checkpoints, 0: none");
+  const auto steps = s.integer("checkpoint_steps", 0, INT64_MAX, "DEM steps between checkpoints, 0: none");
+  s.reject_unknown();
+  if (minutes) job.output.checkpoint_minutes = *minutes;
+  if (steps) job.output.checkpoint_steps = *steps;
+}
+
 }  // namespace
 
 engine::dem::DemOptions Job::dem_options() const {
@@ -377,12 +387,14 @@ Job parse_table(const toml::table& root, const std::string& name, const std::map
   read_agitation(root, job);
   read_dem(root, job);
   read_series(root, job);
+  read_output(root, job);
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
-    if (key == "job" || key == "system" || key == "placement" || key == "agitation" || key == "dem" || key == "series")
+    if (key == "job" || key == "system" || key == "placement" || key == "agitation" || key == "dem" || key == "series" ||
+        key == "output")
       continue;
     throw JobError(name, static_cast<long>(k.source().begin.line), key, render(v),
-                   "unknown table (allowed: [job], [system], [placement], [agitation], [dem], [series], [sweep])");
+                   "unknown table (allowed: [job], [system], [placement], [agitation], [dem], [series], [output], [sweep])");
   }
   return job;
 }
@@ -397,7 +409,7 @@ struct SweepKey {
 /// The leaves of [sweep] (written `"system.n" = [...]` or `system.n = [...]`, a nested table), each checked to be
 /// a non-empty list of distinct values of a key of a job table.
 void sweep_keys(const toml::table& t, const std::string& prefix, const std::string& file, std::vector<SweepKey>& out) {
-  static const std::set<std::string> tables = {"job", "system", "placement", "agitation", "dem", "series"};
+  static const std::set<std::string> tables = {"job", "system", "placement", "agitation", "dem", "series", "output"};
   for (auto&& [k, v] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     const long line = static_cast<long>(k.source().begin.line);
@@ -614,6 +626,8 @@ std::string Job::to_toml() const {
                                    {"partition", dem.partition}});
   }
   root.insert("series", toml::table{{"samples", series.samples}});
+  root.insert("output", toml::table{{"checkpoint_minutes", output.checkpoint_minutes},
+                                    {"checkpoint_steps", output.checkpoint_steps}});
   std::ostringstream out;
   out << toml::toml_formatter(root);
   return out.str() + "\n";

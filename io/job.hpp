@@ -67,6 +67,12 @@ struct SweepValue {
   std::string key, value;
 };
 
+/// [output]: checkpoints of the DEM stage (taken at the first progress line after one is due; 0 turns a trigger off).
+struct OutputSection {
+  double checkpoint_minutes = 10.0;    ///< wall-clock minutes between checkpoints
+  std::int64_t checkpoint_steps = 0;   ///< DEM steps between checkpoints
+};
+
 struct Job {
   std::string file;  ///< path as given (for messages)
   std::string name;
@@ -78,6 +84,7 @@ struct Job {
   bool has_dem = false;
   DemSection dem;
   SeriesSection series;
+  OutputSection output;
   std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing
   /// A point of a sweep: the swept keys and their values here, and the series' folder name ("n=352_large_fraction=0.5",
   /// a key's last part unless two swept keys share it). Empty for a plain job. The resolved TOML holds the values, not

@@ -38,6 +38,11 @@ add_test(NAME cli_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/series_tes
 set_tests_properties(cli_series PROPERTIES LABELS "integration;mpi" TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
+add_test(NAME cli_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_test.sh $<TARGET_FILE:phistar>
+         ${MPIEXEC_EXECUTABLE})
+set_tests_properties(cli_checkpoint PROPERTIES LABELS "integration;mpi" TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
 # Python tools (jobs/*.py) run on Debian's /usr/bin/python3 with python3-numpy/scipy/matplotlib
 # (.ci/install-deps installs them); a pyenv python3 earlier on PATH has no numpy.
 find_program(PHISTAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -220,7 +220,7 @@ TEST(Sweep, BadSweepsNameTheirLine) {
             std::string::npos);
   EXPECT_NE(error_of("\"system.n\" = []\n").find("must be a non-empty list"), std::string::npos);
   EXPECT_NE(error_of("\"n\" = [352]\n").find("s.toml:15: key 'sweep.n'"), std::string::npos);
-  EXPECT_NE(error_of("\"output.n\" = [352]\n").find("names a key of a job table"), std::string::npos);
+  EXPECT_NE(error_of("\"results.n\" = [352]\n").find("names a key of a job table"), std::string::npos);
   EXPECT_NE(error_of("\"system.n\" = [352, 352]\n").find("lists 352 twice"), std::string::npos);
   EXPECT_NE(error_of("\"system\" = [1]\n").find("names a key of a job table"), std::string::npos);
   // a value that is invalid for its key is reported by the key's own validation, at the sweep's line

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: MIT
+#include "checkpoint.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <span>
+#include <vector>
+
+#include "gid_blocks.hpp"
+#include "h5md_file.hpp"
+#include "state_output.hpp"
+
+namespace phistar::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr std::int64_t kFormat = 1;
+
+/// FNV-1a over the bytes of the restart group (names and values, in name order), but the checksums themselves.
+std::int64_t globals_checksum(const io::StateFile& f) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto eat = [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  for (const auto& [name, v] : f.checkpoint_values) eat(name.data(), name.size()), eat(v.data(), v.size() * sizeof(double));
+  for (const auto& [name, v] : f.checkpoint_integers)
+    if (name.rfind("checksum", 0) != 0) eat(name.data(), name.size()), eat(v.data(), v.size() * sizeof(std::int64_t));
+  eat(f.job_text.data(), f.job_text.size());
+  return static_cast<std::int64_t>(h >> 1);
+}
+
+/// The resolved job with the keys that may change between a run and its restart ([series] samples, [output])
+/// set aside.
+std::string restart_identity(io::Job job) {
+  job.series = {};
+  job.output = {};
+  return job.to_toml();
+}
+
+std::vector<std::pair<std::uint64_t, fs::path>> checkpoints_in(const fs::path& dir) {
+  std::vector<std::pair<std::uint64_t, fs::path>> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    unsigned long long steps = 0;
+    char tail[8] = {0};
+    if (std::sscanf(name.c_str(), "checkpoint-%llu.%7s", &steps, tail) == 2 && std::strcmp(tail, "h5") == 0)
+      out.emplace_back(steps, e.path());
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first > b.first; });  // latest first
+  return out;
+}
+
+std::int64_t one(const io::StateFile& f, const char* name) {
+  const auto& v = f.checkpoint_integers.at(name);
+  if (v.size() != 1) throw std::runtime_error(std::string("/checkpoint/") + name + " is not one value");
+  return v[0];
+}
+
+const std::vector<double>& values(const io::StateFile& f, const char* name, std::size_t n) {
+  const auto& v = f.checkpoint_values.at(name);
+  if (n && v.size() != n) throw std::runtime_error(std::string("/checkpoint/") + name + " has the wrong length");
+  return v;
+}
+}  // namespace
+
+void write_checkpoint(const fs::path& dir, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
+                      const io::Job& job, std::uint64_t sample, const SeedSummary& seed, double wall_seconds) {
+  const engine::dem::DemSnapshot s = dem.snapshot();
+  io::StateFile f;
+  f.job_text = job.to_toml();
+  f.ranks = comm.size();
+  f.observables = {{"packing_fraction", dem.packing_fraction()}, {"time", s.time}, {"steps", static_cast<double>(s.steps)}};
+  f.checkpoint_values["cell_length"] = {s.cell.length.begin(), s.cell.length.end()};
+  f.checkpoint_values["strain_rate"] = {s.cell.strain_rate.begin(), s.cell.strain_rate.end()};
+  f.checkpoint_values["time"] = {s.time};
+  auto& history = f.checkpoint_values["phi_history"];
+  for (const auto& [t, phi] : s.phi_history) history.push_back(t), history.push_back(phi);
+  f.checkpoint_values["seed"] = {seed.phi1, seed.collisions_per_grain, seed.growth_rate};
+  f.checkpoint_values["wall_seconds"] = {wall_seconds};
+  auto& sums = f.checkpoint_integers["exact_sums"];  // 128-bit fixed point: high and low 64 bits
+  for (engine::dem::FixedPoint v : s.sums) {
+    const auto u = static_cast<unsigned __int128>(v);
+    sums.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(u >> 64)));
+    sums.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(u)));
+  }
+  f.checkpoint_integers["steps"] = {static_cast<std::int64_t>(s.steps)};
+  f.checkpoint_integers["cell_fixed"] = {s.cell_fixed ? 1 : 0};
+  f.checkpoint_integers["sample"] = {static_cast<std::int64_t>(sample)};
+  f.checkpoint_integers["format"] = {kFormat};
+  f.checkpoint_integers["checksum_globals"] = {globals_checksum(f)};
+  char name[48];
+  std::snprintf(name, sizeof name, "checkpoint-%012llu.h5", static_cast<unsigned long long>(s.steps));
+  StateOutput extra;
+  extra.restart_data = true;
+  write_dem_state((dir / name).string(), comm, dem, std::move(f), extra);
+  if (comm.rank() == 0) {
+    const auto all = checkpoints_in(dir);
+    std::error_code ec;
+    for (std::size_t k = 2; k < all.size(); ++k) fs::remove(all[k].second, ec);
+  }
+}
+
+std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition::Communicator& comm, const io::Job& job,
+                                       std::uint64_t sample) {
+  std::string list;  // rank 0 lists the folder, every rank tries the same files in the same order
+  if (comm.rank() == 0)
+    for (const auto& [steps, path] : checkpoints_in(dir)) list += path.string() + "\n";
+  comm.broadcast(list);
+  const std::string identity = restart_identity(job);
+  for (std::size_t at = 0; at < list.size();) {
+    const std::size_t end = list.find('\n', at);
+    const std::string path = list.substr(at, end - at);
+    at = end + 1;
+    Restart r;
+    r.file = path;
+    std::string why;
+    std::int64_t rows_sum = 0, stored = 0;
+    try {
+      const std::uint64_t total = io::state_file_rows(path);
+      const auto block = decomposition::GidBlock::of(comm, total);
+      const io::StateFile f = io::read_state_rows(path, block.first, block.count);
+      if (one(f, "format") != kFormat) throw std::runtime_error("written by another checkpoint format");
+      if (one(f, "checksum_globals") != globals_checksum(f)) throw std::runtime_error("checksum mismatch (restart data)");
+      if (one(f, "sample") != static_cast<std::int64_t>(sample)) throw std::runtime_error("made for another sample");
+      if (restart_identity(io::parse_job(f.job_text, path)) != identity)
+        throw std::runtime_error("made by a different job (the resolved jobs differ)");
+      auto& s = r.snapshot;
+      const auto& length = values(f, "cell_length", 3);
+      const auto& rate = values(f, "strain_rate", 3);
+      for (int a = 0; a < 3; ++a) s.cell.length[a] = length[a], s.cell.strain_rate[a] = rate[a];
+      s.time = values(f, "time", 1)[0];
+      s.steps = static_cast<std::uint64_t>(one(f, "steps"));
+      s.cell_fixed = one(f, "cell_fixed") != 0;
+      const auto& history = values(f, "phi_history", 0);
+      for (std::size_t k = 0; k + 1 < history.size(); k += 2) s.phi_history.emplace_back(history[k], history[k + 1]);
+      const auto& sums = f.checkpoint_integers.at("exact_sums");
+      if (sums.size() != 2 * s.sums.size()) throw std::runtime_error("/checkpoint/exact_sums has the wrong length");
+      for (std::size_t k = 0; k < s.sums.size(); ++k)
+        s.sums[k] = static_cast<engine::dem::FixedPoint>(
+            (static_cast<unsigned __int128>(static_cast<std::uint64_t>(sums[2 * k])) << 64) |
+            static_cast<std::uint64_t>(sums[2 * k + 1]));
+      const auto& seed = values(f, "seed", 3);
+      r.seed = {seed[0], seed[1], seed[2]};
+      r.wall_seconds = values(f, "wall_seconds", 1)[0];
+      const auto& st = f.state;
+      const auto& reduced = f.grain_vectors.at("reduced_position");
+      const auto& force = f.grain_vectors.at("force");
+      const auto& mass = f.grain_values.at("mass");
+      for (std::size_t k = 0; k < st.size(); ++k)
+        s.grains.push_back({reduced[k], st.velocity[k], force[k], 0.5 * st.diameter[k], mass[k], st.id[k], st.species[k], 0});
+      rows_sum = rows_checksum(s.grains);
+      stored = one(f, "checksum");
+    } catch (const std::out_of_range&) {
+      why = "a restart dataset is missing";
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    const bool bad = comm.any(!why.empty());
+    if (!bad && comm.sum(rows_sum) == stored) return r;
+    if (comm.rank() == 0)
+      std::fprintf(stderr, "phistar run: %s: not usable (%s); trying the previous checkpoint\n", path.c_str(),
+                   why.empty() ? (bad ? "unreadable on another rank" : "checksum mismatch (grains)") : why.c_str());
+  }
+  return std::nullopt;
+}
+
+void remove_checkpoints(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& [steps, path] : checkpoints_in(dir)) fs::remove(path, ec);
+}
+
+}  // namespace phistar::app

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+/// A distributed DEM state written as one H5MD file by every rank together (parallel HDF5): the grains and
+/// contacts go to contiguous gid blocks (decomposition/gid_blocks.hpp) and each rank writes its slice — nothing is
+/// gathered on one rank, and the file is the same bytes of data whatever the number of ranks. Collective.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "communicator.hpp"
+#include "dem/dem_system.hpp"
+#include "h5md_file.hpp"
+
+namespace phistar::app {
+
+struct StateOutput {
+  /// Per-grain values in the owned order of `dem` (e.g. volume_sensitivity), written as /particles/all/<name>.
+  std::map<std::string, std::vector<double>> grain_values;
+  std::vector<engine::dem::ContactRecord> contacts;  ///< this rank's share (each pair once over all ranks)
+  bool restart_data = false;  ///< also reduced positions, forces and masses (what a checkpoint needs)
+};
+
+/// `shared` holds the part of the file that is the same on every rank (observables, arrays, job text, ranks,
+/// checkpoint group); the grains come from `dem`. Returns the checksum of the grain rows written (summed over
+/// the ranks, the same on every rank).
+std::int64_t write_dem_state(const std::string& path, const decomposition::Communicator& comm,
+                             const engine::dem::DemSystem& dem, io::StateFile shared, const StateOutput& extra);
+
+/// Order-independent checksum of grain rows (each row hashed to 32 bits, then summed: the sum over gid blocks of
+/// any rank count is the same number).
+std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows);
+
+}  // namespace phistar::app

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Checkpoint / restart end to end (issue #6). A 2-rank run with a checkpoint at every progress line is killed
+# (SIGKILL to its whole process group) once two checkpoints exist; the rerun continues from the latest one and
+# writes bitwise the final state of an uninterrupted run — on 2 ranks, and on 1 rank from the 2-rank checkpoint.
+# A truncated or corrupted latest checkpoint is reported and the previous one is used, again bitwise. Checkpoints
+# do not change the trajectory, and a finished sample keeps none.
+set -u
+phistar=$1
+mpiexec=$2
+source "$(dirname "$0")/lib.sh"
+
+write_job() {  # $1 file, $2 checkpoint_steps
+  cat > "$1" <<JOB
+[job]
+seed = 3
+[system]
+n = 600
+large_fraction = 0.5
+size_ratio = 3.0
+[placement]
+phi = 0.05
+[agitation]
+phi = 0.62
+growth_rate = 0.05
+[dem]
+stiffness = 1e4
+max_time = 40
+progress_interval = 2
+[output]
+checkpoint_steps = $2
+JOB
+}
+write_job "$work/job.toml" 1
+write_job "$work/plain.toml" 0
+final() { echo "$work/$1/sample-0000/final.h5"; }
+same() {  # whole files, bit for bit, but the rank count they record
+  h5diff --exclude-path /parameters/ranks "$(final "$1")" "$(final "$2")" > /dev/null
+}
+
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log" 2>&1
+check "the uninterrupted 2-rank run ends at the cap (exit 3) and took checkpoints" "[ $? -eq 3 ] && grep -q 'checkpoint  at' '$work/a.log'"
+check "a finished sample keeps no checkpoint" "! ls '$work/a/sample-0000/' | grep -q checkpoint"
+"$phistar" run "$work/plain.toml" -o "$work/p" > "$work/p.log" 2>&1
+check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \
+  "h5diff --exclude-path /parameters/ranks --exclude-path /parameters/job '$(final a)' '$(final p)' > /dev/null"
+
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do
+  [ "$(ls "$work/b/sample-0000/" 2> /dev/null | grep -c '^checkpoint-.*\.h5$')" -ge 2 ] && break
+  sleep 0.05
+done
+# SIGKILL to mpiexec and to both ranks at once (Open MPI puts the ranks in process groups of their own), and
+# nothing goes on until none of them is left.
+pkill -9 -f -- "-o $work/b" 2> /dev/null
+wait $pid 2> /dev/null
+for _ in $(seq 1 100); do pgrep -f -- "-o $work/b" > /dev/null || break; sleep 0.05; done
+check "the kill landed between checkpoints, before the end" \
+  "[ ! -e '$work/b/sample-0000/result.json' ] && [ \$(ls '$work/b/sample-0000/' | grep -c '^checkpoint-.*\.h5\$') -ge 2 ]"
+for c in c d e g; do cp -r "$work/b" "$work/$c"; done
+
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" --resume > "$work/b2.log" 2>&1
+check "the rerun continues from the latest checkpoint" "grep -q 'continuing from checkpoint-' '$work/b2.log'"
+check "killed + resumed on 2 ranks = uninterrupted, bitwise" "same a b"
+
+"$phistar" run "$work/job.toml" -o "$work/c" > "$work/c2.log" 2>&1
+check "resumed on 1 rank from the 2-rank checkpoint = uninterrupted, bitwise" "grep -q 'continuing from' '$work/c2.log' && same a c"
+
+latest=$(ls "$work/d/sample-0000/"checkpoint-*.h5 | sort | tail -1)
+truncate -s $(( $(stat -c %s "$latest") * 6 / 10 )) "$latest"
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/d" > "$work/d2.log" 2>&1
+check "a truncated checkpoint is reported and the previous one used" \
+  "grep -q \"$(basename "$latest"): not usable\" '$work/d2.log' && grep -q 'continuing from checkpoint-' '$work/d2.log'"
+check "resumed from the previous checkpoint = uninterrupted, bitwise" "same a d"
+
+latest=$(ls "$work/e/sample-0000/"checkpoint-*.h5 | sort | tail -1)
+size=$(stat -c %s "$latest")
+printf '\xff\xff\xff\xff\xff\xff\xff\xff' | dd of="$latest" bs=1 seek=$(( size / 2 )) conv=notrunc status=none
+"$phistar" run "$work/job.toml" -o "$work/e" > "$work/e2.log" 2>&1
+check "a corrupted checkpoint (8 bytes overwritten) is reported" "grep -q \"$(basename "$latest"): not usable\" '$work/e2.log'"
+check "and the run resumed from the previous one = uninterrupted, bitwise" "same a e"
+
+write_job "$work/other.toml" 1
+sed -i 's/stiffness = 1e4/stiffness = 2e4/' "$work/other.toml"
+"$phistar" run "$work/other.toml" -o "$work/g" > "$work/g2.log" 2>&1
+check "a checkpoint of a different job is not used: the sample starts again" \
+  "grep -q 'made by a different job' '$work/g2.log' && ! grep -q 'continuing from' '$work/g2.log' && grep -q 'LS growth' '$work/g2.log'"
+"$phistar" run "$work/job.toml" -o "$work/nothing-here" --resume 2> "$work/r.err"; rc=$?
+check "--resume with nothing to continue exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'holds no earlier run' '$work/r.err'"
+exit $fail
