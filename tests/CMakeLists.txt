@@ -44,11 +44,13 @@ set_tests_properties(cli_checkpoint PROPERTIES LABELS "integration;mpi" TIMEOUT 
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # Python tools (jobs/*.py) run on Debian's /usr/bin/python3 with python3-numpy/scipy/matplotlib
-# (.ci/install-deps installs them); a pyenv python3 earlier on PATH has no numpy.
+# and python3-h5py (.ci/install-deps installs them); a pyenv python3 earlier on PATH has no numpy.
 find_program(PHISTAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(PHISTAR_SYSTEM_PYTHON)
   add_test(NAME tool_fss COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_fss.py)
   set_tests_properties(tool_fss PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+  add_test(NAME tool_figure COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_figure.py)
+  set_tests_properties(tool_figure PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 else()
   message(WARNING "/usr/bin/python3 not found: the jobs/fss.py test is skipped (run .ci/install-deps)")
 endif()
