@@ -10,6 +10,7 @@
 #include <string>
 
 #include "communicator.hpp"
+#include "export_command.hpp"
 #include "run_command.hpp"
 #include "stats_command.hpp"
 #include "seed_command.hpp"
@@ -50,6 +51,12 @@ int main(int argc, char** argv) {
   stats->add_option("state", state, "final.h5 written by phistar run")->required();
   stats->add_option("-o,--output", stats_json, "also write the statistics as JSON");
 
+  std::string format, export_out;
+  auto* exp = cli.add_subcommand("export", "write a state file as extended XYZ or a LAMMPS data file (for OVITO)");
+  exp->add_option("state", state, "state file (seed, final.h5 or checkpoint)")->required();
+  exp->add_option("--format", format, "xyz (extended XYZ) or lammps-data (atom_style sphere)")->required();
+  exp->add_option("-o,--output", export_out, "output file")->required();
+
   auto* check = cli.add_subcommand("check", "validate a job file and print the resolved job (all defaults filled)");
   check->add_option("job", job, "job file (TOML)")->required();
 
@@ -60,6 +67,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*seed) return phistar::app::seed_command(job, output, sample);
+  if (*exp) return phistar::app::export_command(state, format, export_out);
   if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
     try {

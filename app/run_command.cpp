@@ -26,6 +26,7 @@
 #include "h5md_file.hpp"
 #include "job.hpp"
 #include "job_error.hpp"
+#include "xdmf.hpp"
 #include "seed_command.hpp"
 #include "state_output.hpp"
 #include "statistics_report.hpp"
@@ -223,6 +224,13 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   }
   if (comm.any(!written)) return 1;
   if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
+  try {  // ParaView opens final.xdmf (the data stay in final.h5)
+    io::write_xdmf_sidecar((dir / "final.xdmf").string(), (dir / "final.h5").string(), n, dem.cell().length,
+                           {"volume_sensitivity"});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
   const double wall = wall_before + seconds_since(wall0);
   nlohmann::ordered_json species = nlohmann::ordered_json::array();
   const auto& comp = job.system.composition;
@@ -262,7 +270,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
               dem.packing_fraction(), z_star, 100.0 * rattler_fraction,
               c.equilibrated ? "equilibrated" : "NOT EQUILIBRATED: time cap reached", dem.time(),
               static_cast<unsigned long long>(dem.steps()), wall);
-  std::printf("  wrote       %s, %s\n", (dir / "final.h5").c_str(), (dir / "result.json").c_str());
+  std::printf("  wrote       %s (+ final.xdmf for ParaView), %s\n", (dir / "final.h5").c_str(), (dir / "result.json").c_str());
   return c.equilibrated ? 0 : kNotEquilibrated;
 }
 

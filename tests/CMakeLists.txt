@@ -49,6 +49,10 @@ find_program(PHISTAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(PHISTAR_SYSTEM_PYTHON)
   add_test(NAME tool_fss COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_fss.py)
   set_tests_properties(tool_fss PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+  add_test(NAME cli_export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:phistar>
+           ${MPIEXEC_EXECUTABLE} ${PHISTAR_SYSTEM_PYTHON})
+  set_tests_properties(cli_export PROPERTIES LABELS "integration;mpi;tools" TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   add_test(NAME tool_figure COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_figure.py)
   set_tests_properties(tool_figure PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 else()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Decomposition-independent results end to end: the same job under `mpirun -np K` for K = 1…4 (rank grid) and
 # K = 3 (METIS blocks) writes bitwise the same final positions, velocities, cell, contact network and Φ (h5diff
-# without tolerance compares values exactly; datasets are in global-id order). The run is cut at 15 τ, before
+# without tolerance compares values exactly; datasets are in global-id order); with the rank grid the whole file
+# (written collectively by the K ranks, parallel HDF5) equals the 1-rank one but for the rank count it records. The run is cut at 15 τ, before
 # equilibrium (exit 3), so that the check stays short.
 set -u
 phistar=$1
@@ -47,6 +48,10 @@ for case in "2 grid" "3 grid" "4 grid" "3 metis"; do
     check "$1 ranks ($2): $d bitwise equal to 1 rank" \
       "h5diff '$work/r1/sample-0000/final.h5' '$work/r$1$2/sample-0000/final.h5' $d $d > /dev/null"
   done
+  if [ "$2" = grid ]; then  # the whole file (written collectively by the K ranks), but the rank count it records
+    check "$1 ranks ($2): the whole final.h5 equals the 1-rank one" \
+      "h5diff --exclude-path /parameters/ranks '$work/r1/sample-0000/final.h5' '$work/r$1$2/sample-0000/final.h5' > /dev/null"
+  fi
   check "$1 ranks ($2): result.json records the rank count" "grep -q '\"ranks\": $1' '$work/r$1$2/sample-0000/result.json'"
 done
 "$mpiexec" -n 1 "$phistar" stats "$work/r1/sample-0000/final.h5" -o "$work/s1.json" > /dev/null 2>&1
