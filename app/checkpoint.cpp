@@ -67,7 +67,7 @@ const std::vector<double>& values(const io::StateFile& f, const char* name, std:
 }
 }  // namespace
 
-void write_checkpoint(const fs::path& dir, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
+std::string write_checkpoint(const fs::path& dir, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
                       const io::Job& job, std::uint64_t sample, const SeedSummary& seed, double wall_seconds) {
   const engine::dem::DemSnapshot s = dem.snapshot();
   io::StateFile f;
@@ -102,6 +102,7 @@ void write_checkpoint(const fs::path& dir, const decomposition::Communicator& co
     std::error_code ec;
     for (std::size_t k = 2; k < all.size(); ++k) fs::remove(all[k].second, ec);
   }
+  return (dir / name).string();
 }
 
 std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition::Communicator& comm, const io::Job& job,

@@ -29,8 +29,9 @@ struct Restart {
   std::string file;
 };
 
-/// Writes dir/checkpoint-<steps>.h5 and removes all but the two latest. Throws std::runtime_error on failure.
-void write_checkpoint(const std::filesystem::path& dir, const decomposition::Communicator& comm,
+/// Writes dir/checkpoint-<steps>.h5 and removes all but the two latest; returns the file's path. Throws
+/// std::runtime_error on failure.
+std::string write_checkpoint(const std::filesystem::path& dir, const decomposition::Communicator& comm,
                       const engine::dem::DemSystem& dem, const io::Job& job, std::uint64_t sample,
                       const SeedSummary& seed, double wall_seconds);
 

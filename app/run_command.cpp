@@ -181,8 +181,13 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
               (out.checkpoint_steps > 0 && dem.steps() - last_checkpoint_steps >= static_cast<std::uint64_t>(out.checkpoint_steps));
     if (shared_status(comm, due)) {
       const auto t0 = std::chrono::steady_clock::now();
-      write_checkpoint(dir, comm, dem, job, sample, summary, wall_before + seconds_since(wall0));
-      if (root) std::printf("  checkpoint  at %llu steps (%.2f s)\n", static_cast<unsigned long long>(dem.steps()), seconds_since(t0));
+      const std::string file = write_checkpoint(dir, comm, dem, job, sample, summary, wall_before + seconds_since(wall0));
+      if (root) {
+        std::error_code ec;
+        const double mb = static_cast<double>(fs::file_size(file, ec)) / 1e6;
+        std::printf("  checkpoint  at %llu steps: %s, %.2f MB in %.3f s\n", static_cast<unsigned long long>(dem.steps()),
+                    fs::path(file).filename().c_str(), mb, seconds_since(t0));
+      }
       last_checkpoint = std::chrono::steady_clock::now();
       last_checkpoint_steps = dem.steps();
     }
@@ -216,6 +221,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   for (int a = 0; a < 3; ++a)  // the cell's last strain rates: they enter the viscous forces (phistar stats)
     f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
   int written = 1;
+  const auto write0 = std::chrono::steady_clock::now();
   try {
     write_dem_state((dir / "final.h5").string(), comm, dem, std::move(f), out);
   } catch (const std::exception& e) {
@@ -223,6 +229,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     written = 0;
   }
   if (comm.any(!written)) return 1;
+  const double write_seconds = seconds_since(write0);
   if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
   try {  // ParaView opens final.xdmf (the data stay in final.h5)
     io::write_xdmf_sidecar((dir / "final.xdmf").string(), (dir / "final.h5").string(), n, dem.cell().length,
@@ -270,7 +277,10 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
               dem.packing_fraction(), z_star, 100.0 * rattler_fraction,
               c.equilibrated ? "equilibrated" : "NOT EQUILIBRATED: time cap reached", dem.time(),
               static_cast<unsigned long long>(dem.steps()), wall);
-  std::printf("  wrote       %s (+ final.xdmf for ParaView), %s\n", (dir / "final.h5").c_str(), (dir / "result.json").c_str());
+  std::error_code ec;
+  std::printf("  wrote       %s (%.2f MB in %.3f s, %d rank%s; + final.xdmf for ParaView), %s\n", (dir / "final.h5").c_str(),
+              static_cast<double>(fs::file_size(dir / "final.h5", ec)) / 1e6, write_seconds, comm.size(),
+              comm.size() > 1 ? "s" : "", (dir / "result.json").c_str());
   return c.equilibrated ? 0 : kNotEquilibrated;
 }
 
