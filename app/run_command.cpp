@@ -82,6 +82,19 @@ int shared_status(const decomposition::Communicator& comm, int status) {
   return s;
 }
 
+/// The diagnostic of a run whose state became non-finite: the offending grains of this rank go to
+/// dir/failure-rank-R.txt (no collective call: the other ranks are waiting in a reduction); checkpoints are kept.
+void report_blow_up(const fs::path& dir, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
+                    const char* what) {
+  const fs::path path = dir / ("failure-rank-" + std::to_string(comm.rank()) + ".txt");
+  std::ofstream out(path);
+  out << "phistar run: the DEM state became non-finite near step " << dem.steps() << " (tau " << dem.time()
+      << "): " << what << "\nnon-finite grains owned by rank " << comm.rank() << ":\n"
+      << engine::dem::non_finite_report(dem.particles());
+  std::fprintf(stderr, "error (rank %d): %s near step %llu; the offending grains are listed in %s; the sample's "
+               "checkpoints are kept\n", comm.rank(), what, static_cast<unsigned long long>(dem.steps()), path.c_str());
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -165,7 +178,12 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   auto last_checkpoint = std::chrono::steady_clock::now();
   std::uint64_t last_checkpoint_steps = dem.steps();
   while (!c.equilibrated && dem.time() < cap) {
-    c = dem.run_until(std::min(dem.time() + interval, cap));
+    try {
+      c = dem.run_until(std::min(dem.time() + interval, cap));
+    } catch (const std::overflow_error& e) {  // a non-finite value reached the exact sums: this rank alone knows
+      report_blow_up(dir, comm, dem, e.what());
+      throw;  // the caller aborts every rank
+    }
     const double elapsed = seconds_since(dem0);
     if (root) {
       std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
@@ -393,7 +411,9 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
           std::error_code ec;
           fs::create_directories(dir, ec);
           if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
-          io::check_writable((dir / "final.h5").string());
+          // final.h5 (~190 B/grain) + two checkpoints and one being written (~125 B/grain each), with a margin
+          const auto grains = static_cast<std::uint64_t>(job.system.composition.total());
+          io::check_writable((dir / "final.h5").string(), 2 * grains * (190 + 3 * 125) + (1u << 20));
         } catch (const std::exception& e) {
           std::fprintf(stderr, "error: %s\n", e.what());
           status = kBadInput;

@@ -214,12 +214,21 @@ std::vector<engine::Vec3> unflatten(const std::vector<double>& v) {
 
 }  // namespace
 
-void check_writable(const std::string& path) {
+void check_writable(const std::string& path, std::uint64_t bytes) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(fs::path(path)).parent_path();
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::runtime_error(path + ": output directory " + dir.string() + " does not exist");
   if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error(path + ": output directory " + dir.string() + " is not writable");
+  if (bytes == 0) return;
+  const fs::space_info space = fs::space(dir, ec);
+  if (ec) throw std::runtime_error(path + ": cannot tell the free space of " + dir.string() + ": " + ec.message());
+  if (space.available < bytes) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg, ": output directory %s has %.1f MB free, %.1f MB are needed", dir.c_str(),
+                  static_cast<double>(space.available) / 1e6, static_cast<double>(bytes) / 1e6);
+    throw std::runtime_error(path + msg);
+  }
 }
 
 void write_state_file(const std::string& path, const StateFile& f, const FileSlice* slice) {

@@ -61,7 +61,8 @@ StateFile read_state_rows(const std::string& path, std::uint64_t first_row, std:
 /// Number of grain rows of a state file.
 std::uint64_t state_file_rows(const std::string& path);
 
-/// Throws std::runtime_error with a clear message when a file cannot be created in the directory of `path`.
-void check_writable(const std::string& path);
+/// Throws std::runtime_error with a clear message when a file cannot be created in the directory of `path`, or
+/// when the file system there has fewer than `bytes` bytes free for this user.
+void check_writable(const std::string& path, std::uint64_t bytes = 0);
 
 }  // namespace phistar::io

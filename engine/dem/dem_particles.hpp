@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem/periodic_cell.hpp"
@@ -55,6 +56,10 @@ struct DemParticles {
  private:
   void resize(std::size_t n);
 };
+
+/// The owned grains with a non-finite position, velocity or force (gid, species, radius, s, u, force; one line each,
+/// at most `limit`), for the diagnostic of a run that blew up; empty when every value is finite.
+std::string non_finite_report(const DemParticles& p, std::size_t limit = 50);
 
 /// Owned grains and cubic cell from a seeded hard-sphere state (units of PROTOCOL.md §3, masses ∝ d³).
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell);

@@ -4,6 +4,7 @@
 // overlap of that force (linear: h = f/k_n; Hertz: f = (Ẽ/3) √d h^{3/2}).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -44,15 +45,26 @@ TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
 }
 
 TEST(DemSystem, ANonFiniteStateStopsTheRun) {
-  // A NaN must not be summed silently into the controller's stress: the exact sums refuse it.
+  // A NaN must not be summed silently into the controller's stress: the exact sums refuse it, whether it is in the
+  // seed or appears during the run (here: put into a saved state, which is restored without recomputing forces).
   HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
-  fcc.velocity[17] = {std::nan(""), 0.0, 0.0};
   DemOptions options;
   options.initial_velocity_scale = 1.0;
+  HardSphereState bad = fcc;
+  bad.velocity[17] = {std::nan(""), 0.0, 0.0};
+  EXPECT_THROW(DemSystem(bad, options), std::overflow_error);
+  DemSnapshot saved = DemSystem(fcc, options).snapshot();
+  for (auto& g : saved.grains)
+    if (g.gid == 17) g.u[0] = std::nan("");
+  DemSystem dem(saved, options);
   EXPECT_THROW(
       {
-        DemSystem dem(fcc, options);
         for (int k = 0; k < 10; ++k) dem.step();
       },
       std::overflow_error);
+  // The diagnostic names the offending grain and only it.
+  const std::string report = non_finite_report(dem.particles());
+  EXPECT_NE(report.find("gid 17 "), std::string::npos) << report;
+  EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 1) << report;
+  EXPECT_EQ(non_finite_report(DemSystem(fcc, options).particles()), "");
 }

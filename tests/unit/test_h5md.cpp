@@ -117,3 +117,17 @@ TEST(StateFile, ReadErrorsNameTheProblem) {
   }
   std::remove(path.c_str());
 }
+
+TEST(StateFile, AnOutputDirectoryWithoutTheSpaceIsRefusedUpFront) {
+  const fs::path dir = fs::temp_directory_path();
+  const auto free_bytes = fs::space(dir).available;
+  EXPECT_NO_THROW(io::check_writable((dir / "x.h5").string(), 1024));
+  try {
+    io::check_writable((dir / "x.h5").string(), free_bytes + (std::uint64_t{1} << 40));
+    ADD_FAILURE() << "a request beyond the free space was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("MB free"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("are needed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(io::check_writable("/nonexistent-dir/x.h5"), std::runtime_error);
+}
