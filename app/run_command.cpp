@@ -172,6 +172,11 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
                 dem.time_step(), partition->describe().c_str(), interval, cap);
   const auto dem0 = std::chrono::steady_clock::now();
   const double tau0 = dem.time();
+  std::optional<TrajectoryWriter> trajectory;
+  if (job.output.trajectory_steps > 0) {
+    trajectory.emplace((dir / "trajectory.h5").string(), comm, dem, job.to_toml(), dem.steps() > 0);
+    dem.set_step_observer(static_cast<std::uint64_t>(job.output.trajectory_steps), [&] { trajectory->frame(); });
+  }
   // A restart continues exactly where the checkpoint was taken: between two progress intervals, after a check.
   engine::dem::EquilibriumCheck c;
   if (dem.steps() == 0) c = dem.check();

@@ -2,8 +2,12 @@
 #include "state_output.hpp"
 
 #include <cstring>
+#include <utility>
+
+#include <cstdio>
 
 #include "gid_blocks.hpp"
+#include "trajectory_file.hpp"
 
 namespace phistar::app {
 
@@ -56,6 +60,62 @@ std::int64_t write_dem_state(const std::string& path, const decomposition::Commu
   if (extra.restart_data) f.checkpoint_integers["checksum"] = {checksum};
   io::write_state_file(path, f, &slice);
   return checksum;
+}
+
+TrajectoryWriter::TrajectoryWriter(std::string path, const decomposition::Communicator& comm,
+                                   const engine::dem::DemSystem& dem, const std::string& job_text, bool restarted)
+    : path_(std::move(path)), comm_(comm), dem_(dem) {
+  if (!restarted) {
+    create(job_text);
+    frame();
+    return;
+  }
+  int ok = 1;
+  std::string why;
+  try {
+    io::truncate_trajectory(path_, slice(), static_cast<std::int64_t>(dem.steps()));
+  } catch (const std::exception& e) {
+    ok = 0, why = e.what();
+  }
+  if (!comm_.any(!ok)) return;
+  if (comm_.rank() == 0)
+    std::fprintf(stderr, "phistar run: %s: cannot continue this trajectory (%s); a new one starts at step %llu\n",
+                 path_.c_str(), why.empty() ? "unreadable on another rank" : why.c_str(),
+                 static_cast<unsigned long long>(dem.steps()));
+  create(job_text);
+  frame();
+}
+
+io::FileSlice TrajectoryWriter::slice() const {
+  const auto block = decomposition::GidBlock::of(comm_, dem_.grains());
+  io::FileSlice s;
+  s.mpi_comm = comm_.native();
+  s.first = comm_.rank() == 0;
+  s.first_row = block.first;
+  s.total_rows = dem_.grains();
+  return s;
+}
+
+void TrajectoryWriter::create(const std::string& job_text) {
+  const auto rows = decomposition::grains_by_gid_block(comm_, dem_.particles(), dem_.grains());
+  engine::HardSphereState st;
+  for (const auto& g : rows) st.diameter.push_back(2.0 * g.radius), st.species.push_back(g.species), st.id.push_back(g.gid);
+  st.position.resize(rows.size());  // size() counts positions
+  io::create_trajectory(path_, slice(), st, job_text);
+}
+
+void TrajectoryWriter::frame() {
+  const auto rows = decomposition::grains_by_gid_block(comm_, dem_.particles(), dem_.grains());
+  io::TrajectoryFrame f;
+  const auto& L = dem_.cell().length;
+  f.step = static_cast<std::int64_t>(dem_.steps());
+  f.time = dem_.time();
+  f.edges = L;
+  f.packing_fraction = dem_.packing_fraction();
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) f.stress[3 * a + b] = dem_.stress()(a, b);
+  for (const auto& g : rows) f.position.push_back({g.s[0] * L[0], g.s[1] * L[1], g.s[2] * L[2]});
+  io::append_trajectory_frame(path_, slice(), f);
 }
 
 }  // namespace phistar::app

@@ -27,6 +27,24 @@ struct StateOutput {
 std::int64_t write_dem_state(const std::string& path, const decomposition::Communicator& comm,
                              const engine::dem::DemSystem& dem, io::StateFile shared, const StateOutput& extra);
 
+/// The sample's trajectory (io/trajectory_file.hpp): a frame of the positions (each rank its gid block), box, Φ and
+/// stress whenever frame() is called. Collective.
+class TrajectoryWriter {
+ public:
+  /// A fresh run creates the file and writes the frame of its first state; a restarted one keeps the frames up to
+  /// its step and goes on (a new file, said on rank 0's stderr, when the old one cannot be read).
+  TrajectoryWriter(std::string path, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
+                   const std::string& job_text, bool restarted);
+  void frame();
+
+ private:
+  void create(const std::string& job_text);
+  io::FileSlice slice() const;
+  std::string path_;
+  const decomposition::Communicator& comm_;
+  const engine::dem::DemSystem& dem_;
+};
+
 /// Order-independent checksum of grain rows (each row hashed to 32 bits, then summed: the sum over gid blocks of
 /// any rank count is the same number).
 std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows);

@@ -11,50 +11,16 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hdf5_handle.hpp"
 #include "version.hpp"
 
 namespace phistar::io {
 
-namespace {
-
-/// Owns one HDF5 identifier and closes it with the matching function.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id_ < 0) throw std::runtime_error("HDF5: cannot " + what);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  operator hid_t() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-void check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
-}
-
-Handle group(hid_t parent, const char* name) {
-  return Handle(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, std::string("create group ") + name);
-}
-
-/// Where this process's data goes: its grain rows and contact rows, the transfer mode, whether it writes the shared
-/// part. A serial write is the one process holding everything.
-struct Target {
-  hid_t dxpl = H5P_DEFAULT;
-  bool first = true;
-  hsize_t first_row = 0, rows = 0, total_rows = 0, first_contact = 0, contacts = 0, total_contacts = 0;
-};
-
+namespace hdf5 {
 /// A dataset of `total` rows of `cols` values (cols 0: 1-D, total 0 with cols 0: a scalar), of which this process
 /// writes rows [first, first + count) from `data` (count may be 0: it still takes part in the collective calls).
 void write_rows(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, hsize_t total, hsize_t cols,
-                hsize_t first, hsize_t count, const void* data, const Target& t, bool scalar = false) {
+                hsize_t first, hsize_t count, const void* data, const Target& t, bool scalar) {
   const hsize_t dims[2] = {total, cols};
   const int rank = cols ? 2 : 1;
   Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace");
@@ -103,6 +69,40 @@ void write_string_dataset(hid_t parent, const char* name, const std::string& val
   check(H5Tset_cset(type, H5T_CSET_UTF8), "set UTF-8");
   write_rows(parent, name, type, type, 0, 0, 0, t.first ? 1 : 0, value.c_str(), t, true);
 }
+
+
+/// The /h5md group (version 1.1, author, creator) and the attributes of a /particles/<group>/box.
+void write_h5md_header(hid_t file) {
+  Handle h5md = group(file, "h5md");
+  write_int_attribute(h5md, "version", {1, 1});
+  Handle author = group(h5md, "author");
+  write_string_attribute(author, "name", "phistar user");
+  Handle creator = group(h5md, "creator");
+  write_string_attribute(creator, "name", "phistar");
+  write_string_attribute(creator, "version", kVersion);
+}
+
+void write_box_attributes(hid_t box) {
+  write_int_attribute(box, "dimension", {3});
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
+  check(H5Tset_size(type, 9), "size string type");
+  const hsize_t three = 3;
+  Handle space(H5Screate_simple(1, &three, nullptr), H5Sclose, "create dataspace");
+  Handle attr(H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "create boundary");
+  const char periodic[3][9] = {"periodic", "periodic", "periodic"};
+  check(H5Awrite(attr, type, periodic), "write boundary");
+}
+
+}  // namespace hdf5
+
+namespace {
+using hdf5::Handle;
+using hdf5::check;
+using hdf5::group;
+using hdf5::Target;
+using hdf5::write_dataset;
+using hdf5::write_rows;
+using hdf5::write_string_dataset;
 
 // ----------------------------------------------------------------- reading
 
@@ -256,29 +256,12 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     }
     t.dxpl = dxpl;
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose, "create " + tmp);
-    {
-      Handle h5md = group(file, "h5md");
-      write_int_attribute(h5md, "version", {1, 1});
-      Handle author = group(h5md, "author");
-      write_string_attribute(author, "name", "phistar user");
-      Handle creator = group(h5md, "creator");
-      write_string_attribute(creator, "name", "phistar");
-      write_string_attribute(creator, "version", kVersion);
-    }
+    hdf5::write_h5md_header(file);
     {
       Handle particles = group(file, "particles");
       Handle all = group(particles, "all");
       Handle box = group(all, "box");
-      write_int_attribute(box, "dimension", {3});
-      {
-        Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
-        check(H5Tset_size(type, 9), "size string type");
-        const hsize_t three = 3;
-        Handle space(H5Screate_simple(1, &three, nullptr), H5Sclose, "create dataspace");
-        Handle attr(H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "create boundary");
-        const char periodic[3][9] = {"periodic", "periodic", "periodic"};
-        check(H5Awrite(attr, type, periodic), "write boundary");
-      }
+      hdf5::write_box_attributes(box);
       const double edges[3] = {f.edges[0] > 0.0 ? f.edges[0] : s.box, f.edges[1] > 0.0 ? f.edges[1] : s.box,
                                f.edges[2] > 0.0 ? f.edges[2] : s.box};
       write_dataset(box, "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {3}, edges, t);

@@ -341,9 +341,11 @@ void read_output(const toml::table& root, Job& job) {
   if (!s.present()) return;
   const auto minutes = s.number("checkpoint_minutes", 0.0, 1e6, false, false, "wall-clock minutes between checkpoints, 0: none");
   const auto steps = s.integer("checkpoint_steps", 0, INT64_MAX, "DEM steps between checkpoints, 0: none");
+  const auto frames = s.integer("trajectory_steps", 0, INT64_MAX, "DEM steps between trajectory frames, 0: no trajectory");
   s.reject_unknown();
   if (minutes) job.output.checkpoint_minutes = *minutes;
   if (steps) job.output.checkpoint_steps = *steps;
+  if (frames) job.output.trajectory_steps = *frames;
 }
 
 }  // namespace
@@ -627,7 +629,8 @@ std::string Job::to_toml() const {
   }
   root.insert("series", toml::table{{"samples", series.samples}});
   root.insert("output", toml::table{{"checkpoint_minutes", output.checkpoint_minutes},
-                                    {"checkpoint_steps", output.checkpoint_steps}});
+                                    {"checkpoint_steps", output.checkpoint_steps},
+                                    {"trajectory_steps", output.trajectory_steps}});
   std::ostringstream out;
   out << toml::toml_formatter(root);
   return out.str() + "\n";

@@ -71,6 +71,7 @@ struct SweepValue {
 struct OutputSection {
   double checkpoint_minutes = 10.0;    ///< wall-clock minutes between checkpoints
   std::int64_t checkpoint_steps = 0;   ///< DEM steps between checkpoints
+  std::int64_t trajectory_steps = 0;   ///< DEM steps between frames of sample-KKKK/trajectory.h5 (0: no trajectory)
 };
 
 struct Job {

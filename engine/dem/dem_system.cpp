@@ -211,7 +211,7 @@ EquilibriumCheck DemSystem::run_to_equilibrium(std::uint64_t max_steps) {
   EquilibriumCheck c = check();
   while (!c.equilibrated && steps_ < max_steps) {
     const double next = time_ + 0.5;
-    while (time_ < next && steps_ < max_steps) step();
+    while (time_ < next && steps_ < max_steps) observed_step();
     c = check();
   }
   return c;
@@ -221,7 +221,7 @@ EquilibriumCheck DemSystem::run_until(double until) {
   EquilibriumCheck c = check();
   while (!c.equilibrated && time_ < until) {
     const double next = std::min(time_ + 0.5, until);
-    while (time_ < next) step();
+    while (time_ < next) observed_step();
     c = check();
   }
   return c;

@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -128,6 +129,11 @@ class DemSystem {
   const DemParticles& particles() const { return p_; }
   const NeighbourList& neighbours() const { return list_; }
   Domain& domain() { return *domain_; }
+  /// Calls `observer` (collectively: every rank at the same step) after each step of run_until / run_to_equilibrium
+  /// whose count is a multiple of `every` (0: never) — for trajectory frames; it must not change the system.
+  void set_step_observer(std::uint64_t every, std::function<void()> observer) {
+    observe_every_ = every, observer_ = std::move(observer);
+  }
   /// Holds the cell still (strain rates 0) from the next step on, or hands it back to the controller.
   void fix_cell(bool fixed) { cell_fixed_ = fixed; }
   /// Sets the cell's strain rates (a saved state's, for its viscous forces); the next step recomputes them.
@@ -156,6 +162,12 @@ class DemSystem {
   bool cell_fixed_ = false;
   std::uint64_t steps_ = 0;
   std::deque<std::pair<double, double>> phi_history_;  ///< (time, Φ) at each check
+  std::uint64_t observe_every_ = 0;
+  std::function<void()> observer_;
+  void observed_step() {
+    step();
+    if (observe_every_ && steps_ % observe_every_ == 0) observer_();
+  }
 };
 
 }  // namespace phistar::engine::dem

@@ -3,13 +3,14 @@
 # (SIGKILL to its whole process group) once two checkpoints exist; the rerun continues from the latest one and
 # writes bitwise the final state of an uninterrupted run — on 2 ranks, and on 1 rank from the 2-rank checkpoint.
 # A truncated or corrupted latest checkpoint is reported and the previous one is used, again bitwise. Checkpoints
-# do not change the trajectory, and a finished sample keeps none.
+# do not change the trajectory, and a finished sample keeps none. The trajectory file (a frame every 1500 steps)
+# of a resumed run is bitwise the uninterrupted one's (frames after the checkpoint are dropped on resume).
 set -u
 phistar=$1
 mpiexec=$2
 source "$(dirname "$0")/lib.sh"
 
-write_job() {  # $1 file, $2 checkpoint_steps
+write_job() {  # $1 file, $2 checkpoint_steps, $3 trajectory_steps
   cat > "$1" <<JOB
 [job]
 seed = 3
@@ -28,17 +29,21 @@ max_time = 40
 progress_interval = 2
 [output]
 checkpoint_steps = $2
+trajectory_steps = $3
 JOB
 }
-write_job "$work/job.toml" 1
-write_job "$work/plain.toml" 0
+write_job "$work/job.toml" 1 1500
+write_job "$work/plain.toml" 0 0
 final() { echo "$work/$1/sample-0000/final.h5"; }
-same() {  # whole files, bit for bit, but the rank count they record
-  h5diff --exclude-path /parameters/ranks "$(final "$1")" "$(final "$2")" > /dev/null
+same() {  # whole final states and trajectories, bit for bit, but the rank count they record
+  h5diff --exclude-path /parameters/ranks "$(final "$1")" "$(final "$2")" > /dev/null &&
+    h5diff "$work/$1/sample-0000/trajectory.h5" "$work/$2/sample-0000/trajectory.h5" > /dev/null
 }
 
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log" 2>&1
 check "the uninterrupted 2-rank run ends at the cap (exit 3) and took checkpoints" "[ $? -eq 3 ] && grep -q 'checkpoint  at' '$work/a.log'"
+steps=$(h5dump -d /particles/all/position/step -y -w 0 "$work/a/sample-0000/trajectory.h5" | grep -A1 DATA | tail -1 | tr -d ' ')
+check "the trajectory has a frame every 1500 steps from step 0 (H5MD step dataset)" "[ \"\$(echo '$steps' | cut -d, -f1-3)\" = '0,1500,3000' ]"
 check "a finished sample keeps no checkpoint" "! ls '$work/a/sample-0000/' | grep -q checkpoint"
 "$phistar" run "$work/plain.toml" -o "$work/p" > "$work/p.log" 2>&1
 check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \
@@ -80,7 +85,7 @@ printf '\xff\xff\xff\xff\xff\xff\xff\xff' | dd of="$latest" bs=1 seek=$(( size /
 check "a corrupted checkpoint (8 bytes overwritten) is reported" "grep -q \"$(basename "$latest"): not usable\" '$work/e2.log'"
 check "and the run resumed from the previous one = uninterrupted, bitwise" "same a e"
 
-write_job "$work/other.toml" 1
+write_job "$work/other.toml" 1 1500
 sed -i 's/stiffness = 1e4/stiffness = 2e4/' "$work/other.toml"
 "$phistar" run "$work/other.toml" -o "$work/g" > "$work/g2.log" 2>&1
 check "a checkpoint of a different job is not used: the sample starts again" \

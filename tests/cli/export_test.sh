@@ -2,7 +2,7 @@
 # Outputs people open elsewhere (issue #6): a final state written on 2 ranks passes h5dump, h5py reads every
 # documented path with the documented shapes, the XDMF sidecar points at datasets that exist with its sizes, and
 # `phistar export` to extended XYZ and LAMMPS data reads back to the same positions, radii, species and ids, bit for
-# bit. Bad export requests exit 2 with a message.
+# bit; the trajectory has the H5MD time-dependent layout. Bad export requests exit 2 with a message.
 set -u
 phistar=$1
 mpiexec=$2
@@ -24,6 +24,8 @@ growth_rate = 0.05
 [dem]
 max_time = 12
 progress_interval = 4
+[output]
+trajectory_steps = 2000
 JOB
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/o" > "$work/o.log" 2>&1
 final="$work/o/sample-0000/final.h5"
@@ -43,7 +45,7 @@ check "an unwritable output exits 2" "[ $rc -eq 2 ] && grep -q 'does not exist' 
 cat > "$work/read_back.py" <<'PY'
 import sys, xml.etree.ElementTree as ET
 import h5py, numpy as np
-final, xyz, data, xdmf = sys.argv[1:5]
+final, xyz, data, xdmf, traj = sys.argv[1:6]
 fails = 0
 def check(name, ok):
     global fails
@@ -95,8 +97,19 @@ for e in items:
     dims = tuple(int(x) for x in e.get("Dimensions").split())
     check(f"xdmf: {path} exists with {dims}", path in f and f[path].shape == dims)
 check("xdmf: the cell hexahedron", any(g.get("Name") == "cell" for g in root.iter("Grid")))
+t = h5py.File(traj, "r")
+frames = t["/particles/all/position/value"].shape[0]
+check("trajectory: H5MD time-dependent position [T][N][3], step, time", frames > 2 and
+      t["/particles/all/position/value"].shape == (frames, n, 3) and t["/particles/all/position/step"].shape == (frames,))
+check("trajectory: a frame every 2000 steps", list(t["/particles/all/position/step"][:3]) == [0, 2000, 4000])
+check("trajectory: box, packing fraction and stress per frame", t["/particles/all/box/edges/value"].shape == (frames, 3)
+      and t["/observables/packing_fraction/value"].shape == (frames,) and t["/observables/stress/value"].shape == (frames, 3, 3))
+check("trajectory: time increases", np.all(np.diff(t["/particles/all/position/time"][:]) > 0))
+check("trajectory: diameter, species, id", np.array_equal(t["/particles/all/diameter"][:], dia) and
+      np.array_equal(t["/particles/all/id"][:], ids))
 sys.exit(1 if fails else 0)
 PY
-MPLBACKEND=Agg "$python" "$work/read_back.py" "$final" "$work/state.xyz" "$work/state.data" "$work/o/sample-0000/final.xdmf"
+MPLBACKEND=Agg "$python" "$work/read_back.py" "$final" "$work/state.xyz" "$work/state.data" "$work/o/sample-0000/final.xdmf" \
+  "$work/o/sample-0000/trajectory.h5"
 check "h5py, xyz, lammps-data and xdmf read back" "[ $? -eq 0 ]"
 exit $fail
