@@ -82,15 +82,17 @@ int shared_status(const decomposition::Communicator& comm, int status) {
   return s;
 }
 
-/// The diagnostic of a run whose state became non-finite: the offending grains of this rank go to
-/// dir/failure-rank-R.txt (no collective call: the other ranks are waiting in a reduction); checkpoints are kept.
+/// The diagnostic of a run that blew up (a non-finite state, or an overlap beyond the smaller radius): the offending
+/// grains and pairs of this rank go to dir/failure-rank-R.txt (no collective call: after a non-finite value the other
+/// ranks are waiting in a reduction); checkpoints are kept.
 void report_blow_up(const fs::path& dir, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
-                    const char* what) {
+                    const char* what, const std::string& pairs) {
   const fs::path path = dir / ("failure-rank-" + std::to_string(comm.rank()) + ".txt");
   std::ofstream out(path);
-  out << "phistar run: the DEM state became non-finite near step " << dem.steps() << " (tau " << dem.time()
-      << "): " << what << "\nnon-finite grains owned by rank " << comm.rank() << ":\n"
-      << engine::dem::non_finite_report(dem.particles());
+  out << "phistar run: the DEM stage blew up near step " << dem.steps() << " (tau " << dem.time() << "): " << what
+      << "\nnon-finite grains owned by rank " << comm.rank() << ":\n"
+      << engine::dem::non_finite_report(dem.particles()) << "pairs overlapping by more than the smaller radius:\n"
+      << pairs;
   std::fprintf(stderr, "error (rank %d): %s near step %llu; the offending grains are listed in %s; the sample's "
                "checkpoints are kept\n", comm.rank(), what, static_cast<unsigned long long>(dem.steps()), path.c_str());
 }
@@ -186,8 +188,11 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     try {
       c = dem.run_until(std::min(dem.time() + interval, cap));
     } catch (const std::overflow_error& e) {  // a non-finite value reached the exact sums: this rank alone knows
-      report_blow_up(dir, comm, dem, e.what());
+      report_blow_up(dir, comm, dem, e.what(), "");
       throw;  // the caller aborts every rank
+    } catch (const engine::dem::BlowUpError& e) {  // every rank alike
+      report_blow_up(dir, comm, dem, e.what(), e.pairs());
+      return 1;
     }
     const double elapsed = seconds_since(dem0);
     if (root) {

@@ -175,6 +175,25 @@ EquilibriumCheck DemSystem::check() {
   c.phi_drift = phi_history_.front().first <= time_ - options_.phi_drift_window
                     ? std::abs(packing_fraction() - phi_history_.front().second)
                     : INFINITY;
+  // Overlaps: a pair interpenetrated by the smaller radius means the run has blown up (all ranks decide together).
+  std::string pairs;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::uint32_t j = list_.partner(k);
+      const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
+      const double h = p_.radius[i] + p_.radius[j] - std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      const double relative = h / std::min(p_.radius[i], p_.radius[j]);
+      c.max_overlap = std::max(c.max_overlap, relative);
+      if (relative >= 1.0 && p_.gid[i] < p_.gid[j] && pairs.size() < 4000)
+        pairs += "gids " + std::to_string(p_.gid[i]) + " and " + std::to_string(p_.gid[j]) + ": overlap " +
+                 std::to_string(h) + " (radii " + std::to_string(p_.radius[i]) + ", " + std::to_string(p_.radius[j]) + ")\n";
+    }
+  c.max_overlap = domain_->max(c.max_overlap);
+  if (c.max_overlap >= 1.0)
+    throw BlowUpError("DEM stage: an overlap reached " + std::to_string(c.max_overlap) +
+                          " times the smaller radius at step " + std::to_string(steps_) +
+                          " (the dynamics blew up: use a smaller time_step_fraction or a larger stiffness)",
+                      pairs);
   c.equilibrated = c.max_force < options_.force_tolerance && c.stress_error < options_.stress_tolerance &&
                    c.kinetic_per_grain < options_.kinetic_tolerance && c.phi_drift < options_.phi_drift_tolerance;
   return c;

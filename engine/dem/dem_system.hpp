@@ -22,6 +22,8 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -69,7 +71,19 @@ struct EquilibriumCheck {
   double phi_drift = 0.0;         ///< over the window (infinite until a full window has run)
   std::size_t rattlers = 0;
   std::size_t contacts = 0;       ///< force-carrying contacts between non-rattlers
+  double max_overlap = 0.0;       ///< largest overlap h / (smaller radius of the pair)
   bool equilibrated = false;
+};
+
+/// Thrown by check() on every rank alike when an overlap reaches the smaller grain's radius (a centre inside the
+/// other grain: the dynamics have blown up). `pairs` lists this rank's offending pairs for the diagnostic.
+class BlowUpError : public std::runtime_error {
+ public:
+  BlowUpError(const std::string& what, std::string pairs) : std::runtime_error(what), pairs_(std::move(pairs)) {}
+  const std::string& pairs() const { return pairs_; }
+
+ private:
+  std::string pairs_;
 };
 
 /// What a DemSystem needs to continue bit for bit (checkpoint / restart): one rank's owned grains with the forces of

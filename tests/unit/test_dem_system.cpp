@@ -68,3 +68,23 @@ TEST(DemSystem, ANonFiniteStateStopsTheRun) {
   EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 1) << report;
   EXPECT_EQ(non_finite_report(DemSystem(fcc, options).particles()), "");
 }
+
+TEST(DemSystem, AnExplodingOverlapStopsTheRunNamingThePair) {
+  HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+  DemOptions options;
+  DemSnapshot saved = DemSystem(fcc, options).snapshot();
+  Vec3 centre{};
+  for (const auto& g : saved.grains)
+    if (g.gid == 0) centre = g.s;
+  for (auto& g : saved.grains)
+    if (g.gid == 1) g.s = {centre[0] + 0.01, centre[1], centre[2]};  // a centre inside grain 0
+  DemSystem dem(saved, options);
+  try {
+    dem.check();
+    ADD_FAILURE() << "no blow-up reported";
+  } catch (const BlowUpError& e) {
+    EXPECT_NE(std::string(e.what()).find("smaller radius"), std::string::npos) << e.what();
+    EXPECT_NE(e.pairs().find("gids 0 and 1:"), std::string::npos) << e.pairs();
+  }
+  EXPECT_LT(DemSystem(fcc, options).check().max_overlap, 1e-12);  // grains just touching
+}
