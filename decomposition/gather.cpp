@@ -40,26 +40,4 @@ engine::HardSphereState gather_state(const Communicator& comm, const engine::dem
   return st;
 }
 
-std::vector<double> gather_values(const Communicator& comm, const engine::dem::DemSystem& dem,
-                                  const std::vector<double>& values) {
-  struct Value {
-    std::int64_t gid;
-    double value;
-  };
-  const auto& p = dem.particles();
-  std::vector<Value> mine(p.owned);
-  for (std::size_t i = 0; i < p.owned; ++i) mine[i] = {p.gid[i], values.at(i)};
-  auto all = from_bytes<Value>(comm.gather(as_bytes(mine)));
-  std::sort(all.begin(), all.end(), [](const Value& a, const Value& b) { return a.gid < b.gid; });
-  std::vector<double> out(all.size());
-  for (std::size_t k = 0; k < all.size(); ++k) out[k] = all[k].value;
-  return out;
-}
-
-std::vector<engine::dem::ContactRecord> gather_contacts(const Communicator& comm, engine::dem::DemSystem& dem) {
-  auto all = from_bytes<engine::dem::ContactRecord>(comm.gather(as_bytes(dem.contacts())));
-  std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
-  return all;
-}
-
 }  // namespace phistar::decomposition
