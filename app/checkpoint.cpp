@@ -32,12 +32,22 @@ std::int64_t globals_checksum(const io::StateFile& f) {
   return static_cast<std::int64_t>(h >> 1);
 }
 
-/// The resolved job with the keys that may change between a run and its restart ([series] samples, [output])
-/// set aside.
+/// The resolved job without what may change between a run and its restart and does not change the results: the
+/// name and description, [series], [output] and the MPI partition.
 std::string restart_identity(io::Job job) {
+  job.name.clear();
+  job.description.clear();
   job.series = {};
   job.output = {};
+  job.dem.partition = io::DemSection{}.partition;
   return job.to_toml();
+}
+
+template <typename Map>
+const typename Map::mapped_type& item(const Map& m, const std::string& group, const char* name) {
+  const auto it = m.find(name);
+  if (it == m.end()) throw std::runtime_error("missing " + group + name);
+  return it->second;
 }
 
 std::vector<std::pair<std::uint64_t, fs::path>> checkpoints_in(const fs::path& dir) {
@@ -55,13 +65,13 @@ std::vector<std::pair<std::uint64_t, fs::path>> checkpoints_in(const fs::path& d
 }
 
 std::int64_t one(const io::StateFile& f, const char* name) {
-  const auto& v = f.checkpoint_integers.at(name);
+  const auto& v = item(f.checkpoint_integers, "/checkpoint/", name);
   if (v.size() != 1) throw std::runtime_error(std::string("/checkpoint/") + name + " is not one value");
   return v[0];
 }
 
 const std::vector<double>& values(const io::StateFile& f, const char* name, std::size_t n) {
-  const auto& v = f.checkpoint_values.at(name);
+  const auto& v = item(f.checkpoint_values, "/checkpoint/", name);
   if (n && v.size() != n) throw std::runtime_error(std::string("/checkpoint/") + name + " has the wrong length");
   return v;
 }
@@ -69,7 +79,7 @@ const std::vector<double>& values(const io::StateFile& f, const char* name, std:
 
 std::string write_checkpoint(const fs::path& dir, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
                       const io::Job& job, std::uint64_t sample, const SeedSummary& seed, double wall_seconds) {
-  const engine::dem::DemSnapshot s = dem.snapshot();
+  const engine::dem::DemSnapshot s = dem.snapshot(false);  // the grains go through write_dem_state
   io::StateFile f;
   f.job_text = job.to_toml();
   f.ranks = comm.size();
@@ -138,7 +148,7 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       s.cell_fixed = one(f, "cell_fixed") != 0;
       const auto& history = values(f, "phi_history", 0);
       for (std::size_t k = 0; k + 1 < history.size(); k += 2) s.phi_history.emplace_back(history[k], history[k + 1]);
-      const auto& sums = f.checkpoint_integers.at("exact_sums");
+      const auto& sums = item(f.checkpoint_integers, "/checkpoint/", "exact_sums");
       if (sums.size() != 2 * s.sums.size()) throw std::runtime_error("/checkpoint/exact_sums has the wrong length");
       for (std::size_t k = 0; k < s.sums.size(); ++k)
         s.sums[k] = static_cast<engine::dem::FixedPoint>(
@@ -148,23 +158,27 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       r.seed = {seed[0], seed[1], seed[2]};
       r.wall_seconds = values(f, "wall_seconds", 1)[0];
       const auto& st = f.state;
-      const auto& reduced = f.grain_vectors.at("reduced_position");
-      const auto& force = f.grain_vectors.at("force");
-      const auto& mass = f.grain_values.at("mass");
+      const auto& reduced = item(f.grain_vectors, "/particles/all/", "reduced_position");
+      const auto& force = item(f.grain_vectors, "/particles/all/", "force");
+      const auto& mass = item(f.grain_values, "/particles/all/", "mass");
       for (std::size_t k = 0; k < st.size(); ++k)
         s.grains.push_back({reduced[k], st.velocity[k], force[k], 0.5 * st.diameter[k], mass[k], st.id[k], st.species[k], 0});
       rows_sum = rows_checksum(s.grains);
       stored = one(f, "checksum");
-    } catch (const std::out_of_range&) {
-      why = "a restart dataset is missing";
     } catch (const std::exception& e) {
       why = e.what();
     }
     const bool bad = comm.any(!why.empty());
     if (!bad && comm.sum(rows_sum) == stored) return r;
-    if (comm.rank() == 0)
-      std::fprintf(stderr, "phistar run: %s: not usable (%s); trying the previous checkpoint\n", path.c_str(),
-                   why.empty() ? (bad ? "unreadable on another rank" : "checksum mismatch (grains)") : why.c_str());
+    // Set aside, not deleted (it may be evidence) and no longer counted among the checkpoints of this sample.
+    if (comm.rank() == 0) {
+      std::error_code ec;
+      fs::rename(path, path + ".rejected", ec);
+      std::fprintf(stderr, "phistar run: %s: not usable (%s); set aside as %s.rejected, trying the previous checkpoint\n",
+                   path.c_str(),
+                   why.empty() ? (bad ? "unreadable on another rank" : "checksum mismatch (grains)") : why.c_str(),
+                   fs::path(path).filename().c_str());
+    }
   }
   return std::nullopt;
 }

@@ -2,7 +2,8 @@
 /// Checkpoints of a sample's DEM stage: OUTDIR/sample-KKKK/checkpoint-<steps>.h5, the H5MD state plus what a
 /// restart needs (reduced positions, forces, masses, and /checkpoint: cell, strain rates, clock, the controller's
 /// exact sums, the Φ history, the seeding summary, a checksum). Written collectively by every rank (parallel HDF5,
-/// atomically); the two latest are kept. A restart reads the latest valid one — each rank its gid block — on any
+/// atomically); the two with the most steps are kept, and a checkpoint passed over on restart is renamed
+/// *.rejected. A restart reads the latest valid one — each rank its gid block — on any
 /// number of ranks, and continues bit for bit. Collective.
 #pragma once
 
@@ -29,14 +30,15 @@ struct Restart {
   std::string file;
 };
 
-/// Writes dir/checkpoint-<steps>.h5 and removes all but the two latest; returns the file's path. Throws
+/// Writes dir/checkpoint-<steps>.h5 and removes all but the two with the most steps; returns the file's path. Throws
 /// std::runtime_error on failure.
 std::string write_checkpoint(const std::filesystem::path& dir, const decomposition::Communicator& comm,
                       const engine::dem::DemSystem& dem, const io::Job& job, std::uint64_t sample,
                       const SeedSummary& seed, double wall_seconds);
 
 /// The latest checkpoint in `dir` that reads back whole (checksums), was made by this job (the resolved jobs agree
-/// but for [series] and [output]) and this sample; each one passed over is reported on rank 0's stderr with why.
+/// but for name, description, [series], [output] and the partition) and this sample; each one passed over is
+/// reported on rank 0's stderr with why and renamed *.rejected (so it never counts among the two kept).
 std::optional<Restart> find_checkpoint(const std::filesystem::path& dir, const decomposition::Communicator& comm,
                                        const io::Job& job, std::uint64_t sample);
 

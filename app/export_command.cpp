@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "h5md_file.hpp"
+#include "text_file.hpp"
 
 namespace phistar::app {
 
@@ -82,17 +82,10 @@ int export_command(const std::string& state_path, const std::string& format, con
   for (int a = 0; a < 3; ++a)
     if (!(f.edges[a] > 0.0)) f.edges[a] = f.state.box;
   const std::string text = format == "xyz" ? extended_xyz(f) : lammps_data(f, state_path);
-  const std::string tmp = output + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) {
-      std::fprintf(stderr, "error: %s: cannot write\n", tmp.c_str());
-      return 1;
-    }
-  }
-  if (std::rename(tmp.c_str(), output.c_str()) != 0) {
-    std::fprintf(stderr, "error: %s: cannot rename into place\n", output.c_str());
+  try {
+    io::write_text_atomically(output, text);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
   std::printf("phistar export: %s (%zu grains) -> %s (%s)\n", state_path.c_str(), f.state.size(), output.c_str(), format.c_str());

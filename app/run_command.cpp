@@ -30,22 +30,13 @@
 #include "seed_command.hpp"
 #include "state_output.hpp"
 #include "statistics_report.hpp"
+#include "text_file.hpp"
 
 namespace phistar::app {
 
 namespace {
 constexpr int kBadInput = 2, kNotEquilibrated = 3;
 namespace fs = std::filesystem;
-
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, path);
-}
 
 /// The partition of the job's choice for a cell of these lengths. METIS weights come from every rank's share of
 /// the grains (`mine`: reduced positions in a unit box) and are summed; METIS runs on rank 0 only (its result must
@@ -181,7 +172,12 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   }
   // A restart continues exactly where the checkpoint was taken: between two progress intervals, after a check.
   engine::dem::EquilibriumCheck c;
-  if (dem.steps() == 0) c = dem.check();
+  try {
+    if (dem.steps() == 0) c = dem.check();
+  } catch (const engine::dem::BlowUpError& e) {  // every rank alike
+    report_blow_up(dir, comm, dem, e.what(), e.pairs());
+    return 1;
+  }
   auto last_checkpoint = std::chrono::steady_clock::now();
   std::uint64_t last_checkpoint_steps = dem.steps();
   while (!c.equilibrated && dem.time() < cap) {
@@ -248,15 +244,10 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   f.ranks = comm.size();
   for (int a = 0; a < 3; ++a)  // the cell's last strain rates: they enter the viscous forces (phistar stats)
     f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
-  int written = 1;
+  // A collective write: a failure on one rank cannot be agreed on without risking a hang, so it propagates and the
+  // caller aborts every rank (the sample's checkpoints stay).
   const auto write0 = std::chrono::steady_clock::now();
-  try {
-    write_dem_state((dir / "final.h5").string(), comm, dem, std::move(f), out);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error (rank %d): %s\n", comm.rank(), e.what());
-    written = 0;
-  }
-  if (comm.any(!written)) return 1;
+  write_dem_state((dir / "final.h5").string(), comm, dem, std::move(f), out);
   const double write_seconds = seconds_since(write0);
   if (!root) return c.equilibrated ? 0 : kNotEquilibrated;
   try {  // ParaView opens final.xdmf (the data stay in final.h5)
@@ -294,7 +285,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
         {"growth_rate", summary.growth_rate}}},
       {"statistics", statistics_json(stats)}};
   try {
-    write_text_atomically(dir / "result.json", result.dump(2) + "\n");
+    io::write_text_atomically((dir / "result.json").string(), result.dump(2) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
@@ -421,9 +412,22 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
           std::error_code ec;
           fs::create_directories(dir, ec);
           if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
-          // final.h5 (~190 B/grain) + two checkpoints and one being written (~125 B/grain each), with a margin
+          // final.h5 (~190 B/grain) + two checkpoints and one being written (~125 B/grain each) + the trajectory
+          // (24 B/grain a frame, frames until the time cap at the job's time step), with a margin
           const auto grains = static_cast<std::uint64_t>(job.system.composition.total());
-          io::check_writable((dir / "final.h5").string(), 2 * grains * (190 + 3 * 125) + (1u << 20));
+          std::uint64_t bytes = grains * (190 + 3 * 125);
+          if (job.output.trajectory_steps > 0) {
+            const double dt = options.time_step_fraction * 3.14159265358979 * std::sqrt(0.5 / options.law.stiffness);
+            bytes += static_cast<std::uint64_t>(24.0 * static_cast<double>(grains) * job.dem.max_time / dt /
+                                                static_cast<double>(job.output.trajectory_steps));
+          }
+          io::check_writable((dir / "final.h5").string(), 2 * bytes + (1u << 20));
+          // What a killed write left behind (the names that were being written) is of no use.
+          for (const char* stale : {"final.h5.tmp", "trajectory.h5.tmp", "result.json.tmp", "final.xdmf.tmp"})
+            fs::remove(dir / stale, ec);
+          for (const auto& e : fs::directory_iterator(dir, ec))
+            if (e.path().extension() == ".tmp" && e.path().filename().string().rfind("checkpoint-", 0) == 0)
+              fs::remove(e.path(), ec);
         } catch (const std::exception& e) {
           std::fprintf(stderr, "error: %s\n", e.what());
           status = kBadInput;
@@ -460,7 +464,7 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
     for (const auto& r : results) eq = eq && r.at("equilibrated").get<bool>();
     if (!only_sample) {
       try {
-        write_text_atomically(outdir / "series.csv", series_csv(results));
+        io::write_text_atomically((outdir / "series.csv").string(), series_csv(results));
       } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         eq = -1;
@@ -559,9 +563,9 @@ int run_command(const std::string& job_path, const std::string& outdir, std::opt
     if (status != 0 && status != kNotEquilibrated) return status;
     worst = std::max(worst, status);
   }
-  if (world_root) {
+  if (world_root && !only_sample) {  // one sample redone is not the series: sweep.csv keeps the full series' numbers
     try {
-      write_text_atomically(fs::path(outdir) / "sweep.csv", sweep_csv(jobs, series));
+      io::write_text_atomically((fs::path(outdir) / "sweep.csv").string(), sweep_csv(jobs, series));
       std::printf("phistar run: sweep of %zu series done; wrote %s\n", jobs.size(), (fs::path(outdir) / "sweep.csv").c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());

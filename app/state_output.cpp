@@ -5,6 +5,7 @@
 #include <utility>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "gid_blocks.hpp"
 #include "trajectory_file.hpp"
@@ -78,10 +79,15 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const decomposition::Commun
     ok = 0, why = e.what();
   }
   if (!comm_.any(!ok)) return;
-  if (comm_.rank() == 0)
-    std::fprintf(stderr, "phistar run: %s: cannot continue this trajectory (%s); a new one starts at step %llu\n",
-                 path_.c_str(), why.empty() ? "unreadable on another rank" : why.c_str(),
+  const std::string aside = path_ + ".broken-" + std::to_string(dem.steps());
+  if (comm_.rank() == 0) {  // kept aside, not overwritten: its frames may still be readable by other tools
+    std::error_code ec;
+    std::filesystem::rename(path_, aside, ec);
+    std::fprintf(stderr, "phistar run: %s: cannot continue this trajectory (%s); kept as %s, a new one starts at step %llu\n",
+                 path_.c_str(), why.empty() ? "unreadable on another rank" : why.c_str(), aside.c_str(),
                  static_cast<unsigned long long>(dem.steps()));
+  }
+  comm_.barrier();
   create(job_text);
   frame();
 }
@@ -98,9 +104,8 @@ io::FileSlice TrajectoryWriter::slice() const {
 
 void TrajectoryWriter::create(const std::string& job_text) {
   const auto rows = decomposition::grains_by_gid_block(comm_, dem_.particles(), dem_.grains());
-  engine::HardSphereState st;
+  io::TrajectoryGrains st;
   for (const auto& g : rows) st.diameter.push_back(2.0 * g.radius), st.species.push_back(g.species), st.id.push_back(g.gid);
-  st.position.resize(rows.size());  // size() counts positions
   io::create_trajectory(path_, slice(), st, job_text);
 }
 

@@ -12,6 +12,7 @@
 #include "mpi_domain.hpp"
 #include "partition.hpp"
 #include "statistics_report.hpp"
+#include "text_file.hpp"
 
 namespace phistar::app {
 
@@ -57,19 +58,12 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
               dem.packing_fraction(), comm.size(), comm.size() > 1 ? "s" : "");
   print_statistics(st);
   if (!json_path.empty()) {
-    const std::string tmp = json_path + ".tmp";
-    {
-      std::ofstream out(tmp);
-      nlohmann::ordered_json j = {{"file", state_path}, {"phi", dem.packing_fraction()}, {"statistics", statistics_json(st)}};
-      out << j.dump(2) << "\n";
-      if (!out.flush()) {
-        std::fprintf(stderr, "error: %s: cannot write\n", tmp.c_str());
-        return 2;
-      }
-    }
-    if (std::rename(tmp.c_str(), json_path.c_str()) != 0) {
-      std::fprintf(stderr, "error: %s: cannot rename into place\n", json_path.c_str());
-      return 1;
+    const nlohmann::ordered_json j = {{"file", state_path}, {"phi", dem.packing_fraction()}, {"statistics", statistics_json(st)}};
+    try {
+      io::write_text_atomically(json_path, j.dump(2) + "\n");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 2;
     }
     std::printf("  wrote       %s\n", json_path.c_str());
   }

@@ -29,9 +29,9 @@ std::vector<engine::dem::GrainRecord> grains_by_gid_block(const Communicator& co
   auto out = to_gid_blocks(comm, mine, total, [](const auto& g) { return g.gid; },
                            [](const auto& a, const auto& b) { return a.gid < b.gid; });
   const GidBlock block = GidBlock::of(comm, total);
-  for (std::size_t k = 0; k < out.size(); ++k)
-    if (out.size() != block.count || out[k].gid != static_cast<std::int64_t>(block.first + k))
-      throw std::runtime_error("the grains' gids are not 0 … N − 1, each once");
+  bool whole = out.size() == block.count;
+  for (std::size_t k = 0; whole && k < out.size(); ++k) whole = out[k].gid == static_cast<std::int64_t>(block.first + k);
+  if (!whole) throw std::runtime_error("the grains' gids are not 0 … N − 1, each once");
   return out;
 }
 

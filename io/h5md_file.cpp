@@ -109,6 +109,10 @@ using hdf5::write_string_dataset;
 Handle open_dataset(hid_t file, const std::string& path, const std::string& file_name) {
   if (H5Lexists(file, path.c_str(), H5P_DEFAULT) <= 0)
     throw std::runtime_error(file_name + ": not a phistar state file: missing " + path);
+  H5O_info_t info;
+  if (H5Oget_info_by_name(file, path.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_DATASET)
+    throw std::runtime_error(file_name + ": " + path + " is not a dataset (a trajectory? this reads seed, final and "
+                             "checkpoint files)");
   return Handle(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose, "open " + path);
 }
 
@@ -245,7 +249,16 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
   t.total_contacts = parallel ? slice->total_contacts : t.contacts;
   t.first_contact = parallel ? slice->first_contact : 0;
   t.first = parallel ? slice->first : true;
+  // Every check before the first collective call: a throw after it would leave the other writers waiting.
   if (f.contact_force.size() != t.contacts) throw std::runtime_error(path + ": one normal force per contact pair");
+  for (const auto& [name, values] : f.grain_values)
+    if (values.size() != t.rows)
+      throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " values for " +
+                               std::to_string(t.rows) + " grains");
+  for (const auto& [name, values] : f.grain_vectors)
+    if (values.size() != t.rows)
+      throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " vectors for " +
+                               std::to_string(t.rows) + " grains");
   bool written = false;
   try {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
@@ -274,16 +287,8 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
       rows("diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, s.diameter.data());
       rows("species", H5T_NATIVE_INT32, H5T_STD_I32LE, 0, s.species.data());
       rows("id", H5T_NATIVE_INT64, H5T_STD_I64LE, 0, s.id.data());
-      for (const auto& [name, values] : f.grain_values) {
-        if (values.size() != t.rows)
-          throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " values for " +
-                                   std::to_string(t.rows) + " grains");
-        rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, values.data());
-      }
+      for (const auto& [name, values] : f.grain_values) rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, values.data());
       for (const auto& [name, values] : f.grain_vectors) {
-        if (values.size() != t.rows)
-          throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " vectors for " +
-                                   std::to_string(t.rows) + " grains");
         const auto flat = flatten(values);
         rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 3, flat.data());
       }

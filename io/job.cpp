@@ -117,7 +117,10 @@ class Section {
       if (seen_.count(key)) continue;
       std::string list;
       for (const auto& a : allowed_) list += (list.empty() ? "" : ", ") + a;
-      throw JobError(job_.file, static_cast<long>(k.source().begin.line), dotted(key), render(v),
+      long line = static_cast<long>(k.source().begin.line);
+      if (line == 0)  // a key put in place by a sweep: the sweep's line
+        if (const auto it = job_.lines.find(dotted(key)); it != job_.lines.end()) line = it->second;
+      throw JobError(job_.file, line, dotted(key), render(v),
                      "unknown key" + (list.empty() ? std::string() : " (allowed in [" + prefix_ + "]: " + list + ")"));
     }
   }
@@ -423,7 +426,7 @@ void sweep_keys(const toml::table& t, const std::string& prefix, const std::stri
     if (dot == std::string::npos || !tables.count(key.substr(0, dot)))
       throw JobError(file, line, "sweep." + key, render(v),
                      "a swept key names a key of a job table, e.g. \"system.n\" = [352, 704] or \"system.large_fraction\" = "
-                     "[0.3, 0.5, 0.7] (tables: job, system, placement, agitation, dem, series)");
+                     "[0.3, 0.5, 0.7] (tables: job, system, placement, agitation, dem, series, output)");
     const toml::array* values = v.as_array();
     if (!values || values->empty() || values->is_array_of_tables())
       throw JobError(file, line, "sweep." + key, render(v), "must be a non-empty list of the values the key takes");
@@ -466,6 +469,10 @@ std::vector<Job> parse_jobs(const std::string& text, const std::string& name) {
   if (!sweep->is_table()) throw JobError(name, sweep_line, "sweep", render(*sweep), "must be a table [sweep]");
   std::vector<SweepKey> keys;
   sweep_keys(*sweep->as_table(), "", name, keys);
+  for (std::size_t a = 0; a < keys.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (keys[a].key == keys[b].key)
+        throw JobError(name, std::max(keys[a].line, keys[b].line), "sweep." + keys[a].key, "", "is swept twice");
   // toml++ iterates a table in key order: put the keys back in the order they were written
   std::sort(keys.begin(), keys.end(), [](const SweepKey& a, const SweepKey& b) {
     return a.line != b.line ? a.line < b.line : a.column < b.column;
@@ -478,11 +485,13 @@ std::vector<Job> parse_jobs(const std::string& text, const std::string& name) {
   std::map<std::string, int> last_uses;
   auto last = [](const std::string& k) { return k.substr(k.rfind('.') + 1); };
   for (const auto& k : keys) ++last_uses[last(k.key)];
-  toml::table base = root;
-  base.erase("sweep");
   std::vector<Job> jobs;
+  std::set<std::string> labels;
   for (std::size_t point = 0; point < points; ++point) {
-    toml::table t = base;
+    // Parsed again for each point rather than copied: toml++ drops the source positions of copied nodes, and every
+    // error must name its line.
+    toml::table t = parse_toml(text, name);
+    t.erase("sweep");
     std::vector<SweepValue> values;
     std::map<std::string, long> lines;
     std::string label;
@@ -490,7 +499,7 @@ std::vector<Job> parse_jobs(const std::string& text, const std::string& name) {
     for (std::size_t k = keys.size(); k-- > 0;) {  // the first key varies slowest
       const toml::node& v = *keys[k].values->get(rest % keys[k].values->size());
       rest /= keys[k].values->size();
-      const toml::node* held = base.at_path(keys[k].key).node();
+      const toml::node* held = t.at_path(keys[k].key).node();
       if (held && held->is_table())
         throw JobError(name, keys[k].line, "sweep." + keys[k].key, render(v), "names a table, not a key");
       if (!assign(t, keys[k].key, v))
@@ -500,6 +509,9 @@ std::vector<Job> parse_jobs(const std::string& text, const std::string& name) {
       const std::string part = (last_uses[last(keys[k].key)] > 1 ? keys[k].key : last(keys[k].key)) + "=" + folder_text(v);
       label = label.empty() ? part : part + "_" + label;
     }
+    if (!labels.insert(label).second)
+      throw JobError(name, sweep_line, "sweep", "", "two series would share the folder " + label +
+                                                        " (values that differ only by '/', ' ' or '\\\\')");
     Job job = parse_table(t, name, lines);
     job.sweep = std::move(values);
     job.sweep_label = label;

@@ -3,6 +3,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "hdf5_handle.hpp"
@@ -84,7 +85,7 @@ const char* const kElements[] = {"/particles/all/position", "/particles/all/box/
                                  "/observables/stress"};
 }  // namespace
 
-void create_trajectory(const std::string& path, const FileSlice& slice, const engine::HardSphereState& rows,
+void create_trajectory(const std::string& path, const FileSlice& slice, const TrajectoryGrains& rows,
                        const std::string& job_text) {
   const std::string tmp = path + ".tmp";
   {
@@ -99,7 +100,7 @@ void create_trajectory(const std::string& path, const FileSlice& slice, const en
     hdf5::write_box_attributes(box);
     element(box, "edges", {3});
     element(all, "position", {slice.total_rows, 3});
-    const hsize_t n = slice.total_rows, first = slice.first_row, count = rows.size();
+    const hsize_t n = slice.total_rows, first = slice.first_row, count = rows.id.size();
     hdf5::write_rows(all, "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 0, first, count, rows.diameter.data(), t);
     hdf5::write_rows(all, "species", H5T_NATIVE_INT32, H5T_STD_I32LE, n, 0, first, count, rows.species.data(), t);
     hdf5::write_rows(all, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, n, 0, first, count, rows.id.data(), t);
@@ -150,19 +151,26 @@ std::uint64_t truncate_trajectory(const std::string& path, const FileSlice& slic
   const hid_t raw = H5Fopen(path.c_str(), H5F_ACC_RDWR, access.fapl);
   if (raw < 0) throw std::runtime_error(path + ": cannot open as an HDF5 file");
   Handle file(raw, H5Fclose, "open " + path);
+  // A run killed while appending a frame may have extended some datasets and not the others: the frames every
+  // dataset holds are the complete ones.
+  hsize_t frames = ~hsize_t{0};
+  for (const char* e : kElements)
+    for (const char* part : {"/step", "/time", "/value"}) frames = std::min(frames, frames_of(file, std::string(e) + part));
   const std::string steps_path = "/particles/all/position/step";
-  const hsize_t frames = frames_of(file, steps_path);
   std::vector<std::int64_t> steps(frames);
   if (frames) {
     Handle set(H5Dopen2(file, steps_path.c_str(), H5P_DEFAULT), H5Dclose, "open " + steps_path);
-    check(H5Dread(set, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, steps.data()), "read " + steps_path);
+    Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
+    const hsize_t start = 0;
+    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &start, nullptr, &frames, nullptr), "select steps");
+    Handle mem(H5Screate_simple(1, &frames, nullptr), H5Sclose, "create dataspace");
+    check(H5Dread(set, H5T_NATIVE_INT64, mem, space, H5P_DEFAULT, steps.data()), "read " + steps_path);
   }
   hsize_t keep = 0;
   while (keep < frames && steps[keep] <= last_step) ++keep;
   for (const char* e : kElements)
     for (const char* part : {"/step", "/time", "/value"}) {
       const std::string at = std::string(e) + part;
-      if (frames_of(file, at) != frames) throw std::runtime_error(path + ": " + at + " has another number of frames");
       Handle set(H5Dopen2(file, at.c_str(), H5P_DEFAULT), H5Dclose, "open " + at);
       Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
       hsize_t dims[4] = {0, 0, 0, 0};

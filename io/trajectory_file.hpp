@@ -25,13 +25,21 @@ struct TrajectoryFrame {
   std::vector<engine::Vec3> position;   ///< this process's rows [slice.first_row, …)
 };
 
-/// Creates `path` (atomically) with no frame: `rows` holds this process's diameter, species and id rows.
-void create_trajectory(const std::string& path, const FileSlice& slice, const engine::HardSphereState& rows,
+/// This process's rows of the time-independent per-grain datasets.
+struct TrajectoryGrains {
+  std::vector<double> diameter;
+  std::vector<std::int32_t> species;
+  std::vector<std::int64_t> id;
+};
+
+/// Creates `path` (atomically) with no frame.
+void create_trajectory(const std::string& path, const FileSlice& slice, const TrajectoryGrains& rows,
                        const std::string& job_text);
 /// Appends one frame. Collective over the slice's communicator.
 void append_trajectory_frame(const std::string& path, const FileSlice& slice, const TrajectoryFrame& frame);
-/// Keeps the frames with step ≤ `last_step` (a run resumed from a checkpoint at that step goes on from there) and
-/// returns how many there are. Collective. Throws std::runtime_error when the file is not a readable trajectory.
+/// Keeps the frames with step ≤ `last_step` (a run resumed from a checkpoint at that step goes on from there) that
+/// every dataset holds (a frame cut short by a kill is dropped) and returns how many there are. Collective. Throws
+/// std::runtime_error when the file is not a readable trajectory.
 std::uint64_t truncate_trajectory(const std::string& path, const FileSlice& slice, std::int64_t last_step);
 
 }  // namespace phistar::io

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "xdmf.hpp"
 
-#include <cstdio>
+#include "text_file.hpp"
+
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 namespace phistar::io {
 
@@ -45,13 +44,7 @@ void write_xdmf_sidecar(const std::string& xdmf_path, const std::string& h5_path
   const int corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   for (const auto& c : corners) o << "\n     " << c[0] * edges[0] << " " << c[1] * edges[1] << " " << c[2] * edges[2];
   o << "\n    </DataItem>\n   </Geometry>\n  </Grid>\n </Domain>\n</Xdmf>\n";
-  const std::string tmp = xdmf_path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << o.str();
-    if (!out.flush()) throw std::runtime_error(tmp + ": cannot write");
-  }
-  if (std::rename(tmp.c_str(), xdmf_path.c_str()) != 0) throw std::runtime_error(xdmf_path + ": cannot rename into place");
+  write_text_atomically(xdmf_path, o.str());
 }
 
 }  // namespace phistar::io

@@ -48,9 +48,10 @@ void DemSystem::restore(const DemSnapshot& snapshot) {
   stress_ = sums_.stress(cell_.volume());
 }
 
-DemSnapshot DemSystem::snapshot() const {
+DemSnapshot DemSystem::snapshot(bool with_grains) const {
   DemSnapshot s;
-  for (std::size_t i = 0; i < p_.owned; ++i) s.grains.push_back(p_.record(i));
+  if (with_grains)
+    for (std::size_t i = 0; i < p_.owned; ++i) s.grains.push_back(p_.record(i));
   s.cell = cell_;
   s.time = time_, s.steps = steps_, s.cell_fixed = cell_fixed_;
   s.phi_history.assign(phi_history_.begin(), phi_history_.end());

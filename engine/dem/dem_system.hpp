@@ -112,8 +112,8 @@ class DemSystem {
   /// file): the next step is bitwise the one the saved system would have taken, on any number of ranks.
   DemSystem(const DemSnapshot& snapshot, DemOptions options, Domain& domain);
   DemSystem(const DemSnapshot& snapshot, DemOptions options);  ///< the same on one process
-  /// This rank's part of the state (owned grains) and the global part. Not collective.
-  DemSnapshot snapshot() const;
+  /// This rank's part of the state (owned grains, unless `with_grains` is false) and the global part. Not collective.
+  DemSnapshot snapshot(bool with_grains = true) const;
 
   /// One velocity-Verlet step of grains and cell.
   void step();

@@ -86,10 +86,12 @@ check "a corrupted checkpoint (8 bytes overwritten) is reported" "grep -q \"$(ba
 check "and the run resumed from the previous one = uninterrupted, bitwise" "same a e"
 
 write_job "$work/other.toml" 1 1500
-sed -i 's/stiffness = 1e4/stiffness = 2e4/' "$work/other.toml"
+sed -i 's/stiffness = 1e4/stiffness = 5e3/' "$work/other.toml"  # a longer time step: its checkpoints have fewer steps than the rejected ones
 "$phistar" run "$work/other.toml" -o "$work/g" > "$work/g2.log" 2>&1
 check "a checkpoint of a different job is not used: the sample starts again" \
   "grep -q 'made by a different job' '$work/g2.log' && ! grep -q 'continuing from' '$work/g2.log' && grep -q 'LS growth' '$work/g2.log'"
+check "the rejected checkpoints are set aside, and the new run's own are not deleted because of them" \
+  "[ \$(ls '$work/g/sample-0000/' | grep -c '\.rejected\$') -ge 2 ] && grep -q 'checkpoint  at' '$work/g2.log' && ! grep -q ' 0.00 MB' '$work/g2.log'"
 "$phistar" run "$work/job.toml" -o "$work/nothing-here" --resume 2> "$work/r.err"; rc=$?
 check "--resume with nothing to continue exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'holds no earlier run' '$work/r.err'"
 exit $fail

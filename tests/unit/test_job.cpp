@@ -226,7 +226,21 @@ TEST(Sweep, BadSweepsNameTheirLine) {
   // a value that is invalid for its key is reported by the key's own validation, at the sweep's line
   const std::string range = error_of("\"system.n\" = [352,\n  1]\n");
   EXPECT_NE(range.find("s.toml:16: key 'system.n' = 1: must be an integer in [2,"), std::string::npos) << range;
-  EXPECT_NE(error_of("\"dem.no_such_key\" = [1]\n").find("key 'dem.no_such_key' = 1: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("\"dem.no_such_key\" = [1]\n").find("s.toml:15: key 'dem.no_such_key' = 1: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("\"system.n\" = [352]\nsystem.n = [704]\n").find("s.toml:16: key 'sweep.system.n': is swept twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("\"job.description\" = [\"a b\", \"a_b\"]\n").find("share the folder description=a_b"),
+            std::string::npos);
+  // a bad value that is not swept keeps its own line (line 13: stiffness)
+  try {
+    std::string text = std::string(kSweepBase) + "[sweep]\n\"system.n\" = [352, 704]\n";
+    text.replace(text.find("stiffness = 1e4"), 15, "stiffness = -5");
+    io::parse_jobs(text, "s.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const io::JobError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml:13: key 'dem.stiffness' = -5"), std::string::npos) << e.what();
+  }
   // a sweep given to a one-series reader
   try {
     io::parse_job(std::string(kSweepBase) + "[sweep]\n\"system.n\" = [352]\n", "s.toml");
