@@ -16,7 +16,7 @@ namespace phistar::app {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr std::int64_t kFormat = 1;
+constexpr std::int64_t kFormat = 2;  // 2: 18 exact sums (the affine viscosity)
 
 /// FNV-1a over the bytes of the restart group (names and values, in name order), but the checksums themselves.
 std::int64_t globals_checksum(const io::StateFile& f) {

@@ -35,15 +35,17 @@ template <ContactModel Model, bool Tensile>
   closing -= (ub[1] - ua[1] + rate[1] * ly) * ny;
   closing -= (ub[2] - ua[2] + rate[2] * lz) * nz;
   const double ma = p.mass[a], mb = p.mass[b];
-  double kn;
-  const double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, ma * mb / (ma + mb), ra * rb / contact, kn);
+  double kn, cn;
+  const double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, ma * mb / (ma + mb), ra * rb / contact, kn, cn);
   fn = {f * nx, f * ny, f * nz};
   if (f_out) *f_out = f;
   if (share) {
     const double fl = f * dist;
     share[0] += fl * nx * nx, share[1] += fl * ny * ny, share[2] += fl * nz * nz;
     share[3] += fl * nx * ny, share[4] += fl * nx * nz, share[5] += fl * ny * nz;
-    share[6] += kn * lx * lx * nx * nx, share[7] += kn * ly * ly * ny * ny, share[8] += kn * lz * lz * nz * nz;
+    const double ax = lx * lx * nx * nx, ay = ly * ly * ny * ny, az = lz * lz * nz * nz;  // (l_a n_a)²
+    share[6] += kn * ax, share[7] += kn * ay, share[8] += kn * az;
+    share[9] += cn * ax, share[10] += cn * ay, share[11] += cn * az;
   }
   return true;
 }
@@ -60,7 +62,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   std::size_t touching = 0;
   // Pass 1: each pair once. Pairs of owned a: a's share of the sums, rounded once per grain.
   for (std::size_t i = 0; i < p.owned; ++i) {
-    double share[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double share[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (std::size_t q = list.pair_begin(i); q < list.pair_begin(i + 1); ++q)
       touching += pair<Model, Tensile>(p, L, rate, E, zeta, i, list.pair_b(q), pair_force[q], share) *
                   (1 + (list.pair_b(q) < p.owned));
@@ -69,7 +71,8 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
     const double terms[GrainSums::kSize] = {share[0], share[1], share[2], share[3], share[4], share[5],
                                             share[6], share[7], share[8],
                                             m * u[0] * u[0], m * u[1] * u[1], m * u[2] * u[2],
-                                            m * u[0] * u[1], m * u[0] * u[2], m * u[1] * u[2]};
+                                            m * u[0] * u[1], m * u[0] * u[2], m * u[1] * u[2],
+                                            share[9], share[10], share[11]};
     for (int c = 0; c < GrainSums::kSize; ++c) v[c] += to_fixed(terms[c]);
   }
   for (std::size_t q = list.pair_begin(p.owned); q < n_pairs; ++q)  // ghost a: a's owner counts the sums
@@ -136,6 +139,11 @@ Eigen::Matrix3d GrainSums::kinetic(double volume) const { return symmetric(v, kK
 
 Eigen::Vector3d GrainSums::stiffness(double volume) const {
   return Eigen::Vector3d(from_fixed(v[kStiffness]), from_fixed(v[kStiffness + 1]), from_fixed(v[kStiffness + 2])) /
+         volume;
+}
+
+Eigen::Vector3d GrainSums::viscosity(double volume) const {
+  return Eigen::Vector3d(from_fixed(v[kViscosity]), from_fixed(v[kViscosity + 1]), from_fixed(v[kViscosity + 2])) /
          volume;
 }
 

@@ -28,13 +28,17 @@ namespace phistar::engine::dem {
 ///            strain if every grain followed the cell; the pressure controller divides by it, so its gain
 ///            needs no tuning to κ
 ///   [9, 15)  Σ m u⊗u (kinetic stress × V)
+///   [15, 18) affine viscosity Σ c_c l_a² n_a², each pair once: Γ_a = this / V, the dashpots' stress per unit
+///            strain rate of the cell; the controller treats that part implicitly (see dem_system.hpp)
 struct GrainSums {
-  static constexpr int kStress = 0, kStiffness = 6, kKinetic = 9, kSize = 15;
+  static constexpr int kStress = 0, kStiffness = 6, kKinetic = 9, kViscosity = 15, kSize = 18;
   std::array<FixedPoint, kSize> v{};
   std::size_t contacts = 0;  ///< touching pairs seen from this rank's owned grains (each pair from both sides)
   Eigen::Matrix3d stress(double volume) const;   ///< contact + kinetic
   Eigen::Matrix3d kinetic(double volume) const;
   Eigen::Vector3d stiffness(double volume) const;
+  /// Affine viscosity Γ_a = Σ c (l_a n_a)² / V: the dashpots' stress −Γ_a ε̇_a under the cell's strain rate alone.
+  Eigen::Vector3d viscosity(double volume) const;
 };
 
 /// Normal force of the pair (i, j) (0 when apart), for outputs and statistics: the very kernel the dynamics use,

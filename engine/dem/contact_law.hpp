@@ -25,11 +25,11 @@ struct ContactLaw {
   bool tensile_viscous = true; ///< let the viscous term pull while overlapping (restitution 0 at ζ = 1)
 
   /// Normal force (positive = repulsive) for overlap h > 0 closing at rate hdot (> 0 when approaching); `k`
-  /// receives the tangent stiffness df/dh. Specialised on the model and the clip: the DEM force kernel calls it
-  /// in its inner loop with no branch on the law.
+  /// receives the tangent stiffness df/dh and `c` the viscous coefficient. Specialised on the model and the clip:
+  /// the DEM force kernel calls it in its inner loop with no branch on the law.
   template <ContactModel Model, bool Tensile>
   static double force_of(double stiffness, double damping_ratio, double h, double hdot, double m_eff, double r_eff,
-                         double& k) {
+                         double& k, double& c) {
     double elastic;
     if constexpr (Model == ContactModel::linear) {
       elastic = stiffness * h;
@@ -39,19 +39,20 @@ struct ContactLaw {
       elastic = (2.0 / 3.0) * stiffness * root * h;
       k = stiffness * root;
     }
-    const double f = elastic + damping_ratio * 2.0 * std::sqrt(m_eff * k) * hdot;
+    c = damping_ratio * 2.0 * std::sqrt(m_eff * k);
+    const double f = elastic + c * hdot;
     if constexpr (Tensile) return f;
     return f > 0.0 ? f : 0.0;
   }
 
   /// The same, dispatched on this law's model and clip.
   double force(double h, double hdot, double m_eff, double r_eff) const {
-    double k;
+    double k, c;
     if (model == ContactModel::linear)
-      return tensile_viscous ? force_of<ContactModel::linear, true>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k)
-                             : force_of<ContactModel::linear, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k);
-    return tensile_viscous ? force_of<ContactModel::hertz, true>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k)
-                           : force_of<ContactModel::hertz, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k);
+      return tensile_viscous ? force_of<ContactModel::linear, true>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c)
+                             : force_of<ContactModel::linear, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c);
+    return tensile_viscous ? force_of<ContactModel::hertz, true>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c)
+                           : force_of<ContactModel::hertz, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c);
   }
 
   /// Tangent stiffness df/dh of the elastic part at overlap h.

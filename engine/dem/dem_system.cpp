@@ -115,11 +115,15 @@ void DemSystem::compute_forces() {
 }
 
 void DemSystem::update_strain_rates() {
-  const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume());
+  const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume()), viscosity = sums_.viscosity(cell_.volume());
   for (int a = 0; a < 3; ++a) {
     const double error = stress_(a, a) - options_.target_stress[a];
-    const double c = stiffness[a];
-    double rate = c > 0.0 ? error / (c * options_.relaxation_time) : (error > 0.0 ? 1.0 : -1.0);
+    const double c = stiffness[a], gamma = viscosity[a];
+    // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out and put back
+    // at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and chatters between the caps
+    // when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
+    double rate = c > 0.0 ? (error + gamma * cell_.strain_rate[a]) / (c * options_.relaxation_time + gamma)
+                          : (error > 0.0 ? 1.0 : -1.0);
     rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
     cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rate;
   }
