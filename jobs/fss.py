@@ -8,7 +8,8 @@ Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result
 REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M),
 REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
 the monodisperse values shifted by +0.09, O'Hern's relation (shifted likewise) in green.
-Fits per p: ⟨Φ*⟩(N) = Φ∞ − δ0·N^−α (α free with ≥ 4 sizes, else fixed at 1/2 — said in the output) and the
+Fits per p: ⟨Φ*⟩(N) = Φ∞ − δ0·N^−α (α free with ≥ 4 sizes when the data determine it — α in (0.05, 3), error below
+itself, δ0 > 0 — else fixed at 1/2, said in the output with the rejected free fit) and the
 width w(N) = w0·N^−Ω from the standard deviations (≥ 3 sizes). Uses Debian's numpy, scipy and matplotlib.
 """
 import argparse
@@ -77,6 +78,27 @@ def fit_phi(n, mean, sem, free_alpha=True):
     return out
 
 
+def well_determined(fit):
+    """A free-α fit worth quoting: α in (0.05, 3) and known to better than itself, δ0 > 0."""
+    return 0.05 < fit["alpha"] < 3.0 and fit["alpha_err"] < fit["alpha"] and fit["delta0"] > 0
+
+
+def fit_with_fallback(n, mean, sem):
+    """α free with ≥ 4 sizes; when the data cannot fix it (e.g. ⟨Φ*⟩ flat in N) α is fixed at 1/2, and the
+    rejected free fit is kept under "free_alpha_rejected" so the report can say why."""
+    if len(set(n)) >= 4:
+        try:
+            free = fit_phi(n, mean, sem, free_alpha=True)
+        except RuntimeError:  # curve_fit did not converge
+            free = None
+        if free is not None and well_determined(free):
+            return free
+        fixed = fit_phi(n, mean, sem, free_alpha=False)
+        fixed["free_alpha_rejected"] = free if free is not None else "no convergence"
+        return fixed
+    return fit_phi(n, mean, sem, free_alpha=False)
+
+
 def fit_width(n, width):
     """w(N) = w0 N^−Ω by least squares on log w."""
     x, y = np.log(np.asarray(n, float)), np.log(np.asarray(width, float))
@@ -121,7 +143,7 @@ def main(argv=None):
         mean = [float(np.mean(s["phi"])) for s in group]
         std = [float(np.std(s["phi"], ddof=1)) if len(s["phi"]) > 1 else 0.0 for s in group]
         sem = [sd / math.sqrt(len(s["phi"])) for sd, s in zip(std, group)]
-        fit = {"sizes": n, "phi_fit": fit_phi(n, mean, sem, free_alpha=len(set(n)) >= 4)}
+        fit = {"sizes": n, "phi_fit": fit_with_fallback(n, mean, sem)}
         if len(set(n)) >= 3 and all(w > 0 for w in std):
             fit["width_fit"] = fit_width(n, std)
         fits[str(p)] = fit
@@ -132,6 +154,12 @@ def main(argv=None):
         for p, fit in fits.items():
             ph = fit["phi_fit"]
             alpha = "α = 1/2 fixed" if ph.get("alpha_fixed") else f"α = {ph['alpha']:.3f} ± {ph['alpha_err']:.3f}"
+            rejected = ph.get("free_alpha_rejected")
+            if isinstance(rejected, dict):
+                alpha += (f" (the free-α fit is not determined by these sizes: α = {rejected['alpha']:.3g} ± "
+                          f"{rejected['alpha_err']:.3g}, Φ∞ = {rejected['phi_inf']:.5f} ± {rejected['phi_inf_err']:.5f})")
+            elif rejected:
+                alpha += " (the free-α fit did not converge)"
             f.write(f"\np = {p}: Φ∞ = {ph['phi_inf']:.5f} ± {ph['phi_inf_err']:.5f}, δ0 = {ph['delta0']:.4f} ± "
                     f"{ph['delta0_err']:.4f}, {alpha} (sizes {fit['sizes']})\n")
 

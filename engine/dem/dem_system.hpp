@@ -5,10 +5,13 @@
 ///
 /// Integration: velocity Verlet on peculiar velocities u (r = L∘s, ṙ = u + ε̇∘r, m u̇ = F − m ε̇∘u), cell
 /// L̇ = ε̇∘L. Time step: a fraction of the small–small contact duration.
-/// Pressure controller: ε̇_a = (σ_aa − P_a) / (C_a τ_c), capped at ±max_strain_rate, where C_a is the network's
-/// affine stiffness along a (ContactSums::stiffness). Dividing by C makes the stress error relax in about τ_c
-/// whatever the contact stiffness κ — no per-run tuning; the cap sets the compression speed while the grains
-/// are not yet jammed (C ≈ 0).
+/// Pressure controller: ε̇_a = (σ_aa − P_a + Γ_a ε̇_a^old) / (C_a τ_c + Γ_a), capped at ±max_strain_rate, where C_a
+/// is the network's affine stiffness along a (GrainSums::stiffness) and Γ_a its affine viscosity (the dashpots'
+/// stress per unit strain rate, GrainSums::viscosity). Dividing by C makes the stress error relax in about τ_c
+/// whatever the contact stiffness κ — no per-run tuning; the Γ terms take the dashpots' instantaneous response to
+/// the rate out of the feedback (explicitly its gain is −Γ/(C τ_c), above 1 for large-grain contacts at τ_c = 0.05,
+/// and the rate chattered between the caps); the cap sets the compression speed while the grains are not yet
+/// jammed (C ≈ 0).
 /// Parallel: the system runs on a Domain (domain.hpp). The seeded state is given on the first rank (the others
 /// pass an empty one) and scattered by the domain; every step refreshes the ghosts, and every global quantity
 /// is an exact reduction, so every rank takes the same decisions and the trajectory of each grain is the same

@@ -65,4 +65,12 @@ with tempfile.TemporaryDirectory() as tmp:
     width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
     check(f"figure3.png is a 640×480 PNG (got {width}×{height})", head[:8] == b"\x89PNG\r\n\x1a\n" and (width, height) == (640, 480))
     check("a missing series.csv exits 2", fss.main([tmp, "-o", report]) == 2)
+# ⟨Φ*⟩ flat beyond the smallest size: the free-α fit runs away; the report must fall back to α = 1/2 and say so.
+flat_n = [352, 704, 1372, 2916]
+flat = fss.fit_with_fallback(flat_n, [0.7152, 0.71675, 0.71618, 0.71656], [3.7e-4, 3.0e-4, 3.9e-4, 9.5e-4])
+check("a flat series falls back to α = 1/2 and keeps the rejected free fit", flat.get("alpha_fixed") is True
+      and "free_alpha_rejected" in flat)
+good = fss.fit_with_fallback(n, mean, sem)
+check("a well-determined series keeps α free", not good.get("alpha_fixed") and abs(good["alpha"] - 0.5) < 0.15)
+
 sys.exit(1 if failures else 0)
