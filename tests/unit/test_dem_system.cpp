@@ -88,3 +88,17 @@ TEST(DemSystem, AnExplodingOverlapStopsTheRunNamingThePair) {
   }
   EXPECT_LT(DemSystem(fcc, options).check().max_overlap, 1e-12);  // grains just touching
 }
+
+TEST(DemSystem, TheControllerDoesNotChatterWhenTheDashpotsOutweighTheSprings) {
+  // With τ_c below the contacts' c/k (here 0.005 τ against 2√(m_eff/k) = 0.014 τ), an explicit controller has loop
+  // gain −Γ/(C τ_c) ≈ −3 and the strain rate flips between its caps every step; treating the dashpots' response
+  // implicitly keeps the FCC oracle reachable.
+  HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+  DemOptions options;
+  options.relaxation_time = 0.005;
+  DemSystem dem(fcc, options);
+  const EquilibriumCheck c = dem.run_to_equilibrium(200000);
+  ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force " << c.max_force;
+  const double h = fcc_overlap(options.law);
+  EXPECT_NEAR(dem.packing_fraction(), std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3), 1e-4 * h);
+}
