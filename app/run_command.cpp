@@ -417,7 +417,7 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
           const auto grains = static_cast<std::uint64_t>(job.system.composition.total());
           std::uint64_t bytes = grains * (190 + 3 * 125);
           if (job.output.trajectory_steps > 0) {
-            const double dt = options.time_step_fraction * 3.14159265358979 * std::sqrt(0.5 / options.law.stiffness);
+            const double dt = engine::dem::time_step(options);
             bytes += static_cast<std::uint64_t>(24.0 * static_cast<double>(grains) * job.dem.max_time / dt /
                                                 static_cast<double>(job.output.trajectory_steps));
           }

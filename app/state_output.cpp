@@ -28,18 +28,8 @@ std::int64_t write_dem_state(const std::string& path, const decomposition::Commu
   const std::uint64_t total = dem.grains();
   const auto rows = decomposition::grains_by_gid_block(comm, dem.particles(), total);
   const auto block = decomposition::GidBlock::of(comm, total);
-  const auto& L = dem.cell().length;
-  auto& st = f.state;
-  st = {};
-  st.box = L[0];
-  f.edges = L;
-  for (const auto& g : rows) {
-    st.position.push_back({g.s[0] * L[0], g.s[1] * L[1], g.s[2] * L[2]});
-    st.velocity.push_back(g.u);
-    st.diameter.push_back(2.0 * g.radius);
-    st.species.push_back(g.species);
-    st.id.push_back(g.gid);
-  }
+  f.state = engine::dem::state_of(rows, dem.cell().length);
+  f.edges = dem.cell().length;
   if (extra.restart_data) {
     auto& s = f.grain_vectors["reduced_position"];
     auto& force = f.grain_vectors["force"];

@@ -27,17 +27,7 @@ engine::HardSphereState gather_state(const Communicator& comm, const engine::dem
   for (std::size_t i = 0; i < p.owned; ++i) mine[i] = p.record(i);
   auto all = from_bytes<engine::dem::GrainRecord>(comm.gather(as_bytes(mine)));
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.gid < b.gid; });
-  engine::HardSphereState st;
-  const auto& L = dem.cell().length;
-  st.box = L[0];
-  for (const auto& g : all) {
-    st.position.push_back({g.s[0] * L[0], g.s[1] * L[1], g.s[2] * L[2]});
-    st.velocity.push_back(g.u);
-    st.diameter.push_back(2.0 * g.radius);
-    st.species.push_back(g.species);
-    st.id.push_back(g.gid);
-  }
-  return st;
+  return engine::dem::state_of(all, dem.cell().length);
 }
 
 }  // namespace phistar::decomposition

@@ -34,6 +34,19 @@ std::string non_finite_report(const DemParticles& p, std::size_t limit) {
   return out;
 }
 
+HardSphereState state_of(const std::vector<GrainRecord>& grains, const Vec3& L) {
+  HardSphereState st;
+  st.box = L[0];
+  for (const auto& g : grains) {
+    st.position.push_back({g.s[0] * L[0], g.s[1] * L[1], g.s[2] * L[2]});
+    st.velocity.push_back(g.u);
+    st.diameter.push_back(2.0 * g.radius);
+    st.species.push_back(g.species);
+    st.id.push_back(g.gid);
+  }
+  return st;
+}
+
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell) {
   return particles_from(state, Vec3{state.box, state.box, state.box}, cell);
 }

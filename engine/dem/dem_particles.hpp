@@ -61,6 +61,9 @@ struct DemParticles {
 /// at most `limit`), for the diagnostic of a run that blew up; empty when every value is finite.
 std::string non_finite_report(const DemParticles& p, std::size_t limit = 50);
 
+/// Grain records as a hard-sphere state in real units (positions s∘L, box = L[0]), in the records' order.
+HardSphereState state_of(const std::vector<GrainRecord>& grains, const Vec3& lengths);
+
 /// Owned grains and cubic cell from a seeded hard-sphere state (units of PROTOCOL.md §3, masses ∝ d³).
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell);
 /// The same in an orthorhombic cell of the given lengths (positions in [0, L_a) along each axis; state.box unused).

@@ -11,6 +11,15 @@
 
 namespace phistar::engine::dem {
 
+double time_step(const DemOptions& options, double m_min, double r_min) {
+  // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
+  const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
+  double k = options.law.stiffness;
+  if (options.law.model == ContactModel::hertz)
+    k = options.law.tangent_stiffness(2.0 * r_min / std::pow(options.law.stiffness, 2.0 / 3.0), r_eff);
+  return options.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
+}
+
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
     : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin) {
   start(seed, nullptr);
@@ -86,12 +95,7 @@ void DemSystem::set_up() {
   // The longest neighbour cutoff, padded by 1e−12 relative so that the ghost test (reduced coordinates) and the
   // list test (real distances), which round differently, can never disagree on a pair at the cutoff.
   halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
-  // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
-  const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
-  double k = options_.law.stiffness;
-  if (options_.law.model == ContactModel::hertz)
-    k = options_.law.tangent_stiffness(2.0 * r_min / std::pow(options_.law.stiffness, 2.0 / 3.0), r_eff);
-  dt_ = options_.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
+  dt_ = dem::time_step(options_, m_min, r_min);  // the free function (time_step() is the accessor)
   redistribute();
 }
 

@@ -103,6 +103,10 @@ struct DemSnapshot {
   std::array<FixedPoint, GrainSums::kSize> sums{};
 };
 
+/// The DEM time step: options.time_step_fraction of the contact duration of two grains of the smallest mass and
+/// radius (m_min = 1, r_min = 1/2 in the units of PROTOCOL.md §3).
+double time_step(const DemOptions& options, double m_min = 1.0, double r_min = 0.5);
+
 class DemSystem {
  public:
   /// One process, no decomposition.
