@@ -63,18 +63,20 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const decomposition::Commun
   }
   int ok = 1;
   std::string why;
-  try {
-    io::truncate_trajectory(path_, slice(), static_cast<std::int64_t>(dem.steps()));
-  } catch (const std::exception& e) {
-    ok = 0, why = e.what();
+  if (comm_.rank() == 0) {
+    try {
+      io::truncate_trajectory(path_, static_cast<std::int64_t>(dem.steps()));
+    } catch (const std::exception& e) {
+      ok = 0, why = e.what();
+    }
   }
-  if (!comm_.any(!ok)) return;
+  if (!comm_.any(!ok)) return;  // collective: no rank opens the file before rank 0 has closed it
   const std::string aside = path_ + ".broken-" + std::to_string(dem.steps());
   if (comm_.rank() == 0) {  // kept aside, not overwritten: its frames may still be readable by other tools
     std::error_code ec;
     std::filesystem::rename(path_, aside, ec);
     std::fprintf(stderr, "phistar run: %s: cannot continue this trajectory (%s); kept as %s, a new one starts at step %llu\n",
-                 path_.c_str(), why.empty() ? "unreadable on another rank" : why.c_str(), aside.c_str(),
+                 path_.c_str(), why.c_str(), aside.c_str(),
                  static_cast<unsigned long long>(dem.steps()));
   }
   comm_.barrier();

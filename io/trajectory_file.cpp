@@ -137,8 +137,7 @@ void append_trajectory_frame(const std::string& path, const FileSlice& slice, co
   check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + path);
 }
 
-std::uint64_t truncate_trajectory(const std::string& path, const FileSlice& slice, std::int64_t last_step) {
-  Access access(slice);
+std::uint64_t truncate_trajectory(const std::string& path, std::int64_t last_step) {
   H5E_auto2_t func;
   void* data;
   H5Eget_auto2(H5E_DEFAULT, &func, &data);
@@ -148,7 +147,7 @@ std::uint64_t truncate_trajectory(const std::string& path, const FileSlice& slic
     void* d;
     ~Restore() { H5Eset_auto2(H5E_DEFAULT, f, d); }
   } restore{func, data};
-  const hid_t raw = H5Fopen(path.c_str(), H5F_ACC_RDWR, access.fapl);
+  const hid_t raw = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (raw < 0) throw std::runtime_error(path + ": cannot open as an HDF5 file");
   Handle file(raw, H5Fclose, "open " + path);
   // A run killed while appending a frame may have extended some datasets and not the others: the frames every

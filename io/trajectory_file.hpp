@@ -38,8 +38,10 @@ void create_trajectory(const std::string& path, const FileSlice& slice, const Tr
 /// Appends one frame. Collective over the slice's communicator.
 void append_trajectory_frame(const std::string& path, const FileSlice& slice, const TrajectoryFrame& frame);
 /// Keeps the frames with step ≤ `last_step` (a run resumed from a checkpoint at that step goes on from there) that
-/// every dataset holds (a frame cut short by a kill is dropped) and returns how many there are. Collective. Throws
-/// std::runtime_error when the file is not a readable trajectory.
-std::uint64_t truncate_trajectory(const std::string& path, const FileSlice& slice, std::int64_t last_step);
+/// every dataset holds (a frame cut short by a kill is dropped) and returns how many there are. One process, the
+/// serial driver (a metadata-only change: nothing to gain from MPI-IO, and no collective shrink to get wrong); the
+/// caller keeps the other ranks away from the file meanwhile. Throws std::runtime_error when the file is not a
+/// readable trajectory.
+std::uint64_t truncate_trajectory(const std::string& path, std::int64_t last_step);
 
 }  // namespace phistar::io
