@@ -16,7 +16,7 @@ namespace phistar::app {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr std::int64_t kFormat = 2;  // 2: 18 exact sums (the affine viscosity)
+constexpr std::int64_t kFormat = 3;  // 2: 18 exact sums (the affine viscosity); 3: settled_since
 
 /// FNV-1a over the bytes of the restart group (names and values, in name order), but the checksums themselves.
 std::int64_t globals_checksum(const io::StateFile& f) {
@@ -87,6 +87,7 @@ std::string write_checkpoint(const fs::path& dir, const decomposition::Communica
   f.checkpoint_values["cell_length"] = {s.cell.length.begin(), s.cell.length.end()};
   f.checkpoint_values["strain_rate"] = {s.cell.strain_rate.begin(), s.cell.strain_rate.end()};
   f.checkpoint_values["time"] = {s.time};
+  f.checkpoint_values["settled_since"] = {s.settled_since};
   auto& history = f.checkpoint_values["phi_history"];
   for (const auto& [t, phi] : s.phi_history) history.push_back(t), history.push_back(phi);
   f.checkpoint_values["seed"] = {seed.phi1, seed.collisions_per_grain, seed.growth_rate};
@@ -144,6 +145,7 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       const auto& rate = values(f, "strain_rate", 3);
       for (int a = 0; a < 3; ++a) s.cell.length[a] = length[a], s.cell.strain_rate[a] = rate[a];
       s.time = values(f, "time", 1)[0];
+      s.settled_since = values(f, "settled_since", 1)[0];
       s.steps = static_cast<std::uint64_t>(one(f, "steps"));
       s.cell_fixed = one(f, "cell_fixed") != 0;
       const auto& history = values(f, "phi_history", 0);

@@ -180,6 +180,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   }
   auto last_checkpoint = std::chrono::steady_clock::now();
   std::uint64_t last_checkpoint_steps = dem.steps();
+  bool settling = dem.settled_since() >= 0.0;
   while (!c.equilibrated && dem.time() < cap) {
     try {
       c = dem.run_until(std::min(dem.time() + interval, cap));
@@ -191,6 +192,10 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
       return 1;
     }
     const double elapsed = seconds_since(dem0);
+    if (root && !settling && dem.settled_since() >= 0.0)
+      std::printf("  settling    Phi drift below %g over %g tau at tau %.1f: drag %g / tau on the fluctuating velocities\n",
+                  options.settle_drift, options.phi_drift_window, dem.settled_since(), options.settle_damping);
+    settling = dem.settled_since() >= 0.0;
     if (root) {
       std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
                   "(%.0f s; at most %.0f s more to the cap)\n",
@@ -274,6 +279,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
       {"equilibrated", c.equilibrated},
       {"steps", dem.steps()},
       {"tau", dem.time()},
+      {"settled_since_tau", dem.settled_since() >= 0.0 ? nlohmann::ordered_json(dem.settled_since()) : nlohmann::ordered_json(nullptr)},
       {"wall_seconds", wall},
       {"ranks", comm.size()},
       {"partition", partition->describe()},

@@ -292,6 +292,8 @@ void read_dem(const toml::table& root, Job& job) {
   const auto ktol = s.number("kinetic_tolerance", 0.0, 1.0, true, false, "kinetic energy per grain / (P d³)");
   const auto ptol = s.number("phi_drift_tolerance", 0.0, 1.0, true, false, "max |ΔΦ| over phi_drift_window");
   const auto pwin = s.number("phi_drift_window", 0.0, 1e6, true, false, "in τ");
+  const auto settle = s.number("settle_damping", 0.0, 1e3, false, false, "drag rate (1/τ) on the fluctuating velocities once Φ has settled (0: none)");
+  const auto settle_drift = s.number("settle_drift", 0.0, 1.0, true, false, "|ΔΦ| over phi_drift_window below which the settling drag switches on");
   const auto tmax = s.number("max_time", 0.0, 1e9, true, false, "cap of the compaction time, in τ");
   const auto every = s.number("progress_interval", 0.0, 1e9, true, false, "τ between progress lines");
   const auto partition = s.choice("partition", {"grid", "metis"});
@@ -325,6 +327,8 @@ void read_dem(const toml::table& root, Job& job) {
   if (ktol) o.kinetic_tolerance = *ktol;
   if (ptol) o.phi_drift_tolerance = *ptol;
   if (pwin) o.phi_drift_window = *pwin;
+  if (settle) o.settle_damping = *settle;
+  if (settle_drift) o.settle_drift = *settle_drift;
   if (tmax) d.max_time = *tmax;
   if (every) d.progress_interval = *every;
   if (d.max_time <= o.phi_drift_window)
@@ -635,6 +639,8 @@ std::string Job::to_toml() const {
                                    {"kinetic_tolerance", o.kinetic_tolerance},
                                    {"phi_drift_tolerance", o.phi_drift_tolerance},
                                    {"phi_drift_window", o.phi_drift_window},
+                                   {"settle_damping", o.settle_damping},
+                                   {"settle_drift", o.settle_drift},
                                    {"max_time", dem.max_time},
                                    {"progress_interval", dem.progress_interval},
                                    {"partition", dem.partition}});

@@ -50,6 +50,7 @@ void DemSystem::restore(const DemSnapshot& snapshot) {
   p_.owned = p_.size();
   cell_ = snapshot.cell;
   time_ = snapshot.time, steps_ = snapshot.steps, cell_fixed_ = snapshot.cell_fixed;
+  settled_since_ = snapshot.settled_since;
   phi_history_.assign(snapshot.phi_history.begin(), snapshot.phi_history.end());
   set_up();
   // The forces and sums of the saved step, not recomputed: they hold the strain rates of that step.
@@ -63,6 +64,7 @@ DemSnapshot DemSystem::snapshot(bool with_grains) const {
     for (std::size_t i = 0; i < p_.owned; ++i) s.grains.push_back(p_.record(i));
   s.cell = cell_;
   s.time = time_, s.steps = steps_, s.cell_fixed = cell_fixed_;
+  s.settled_since = settled_since_;
   s.phi_history.assign(phi_history_.begin(), phi_history_.end());
   s.sums = sums_.v;
   return s;
@@ -134,11 +136,11 @@ void DemSystem::update_strain_rates() {
 }
 
 void DemSystem::step() {
-  const double half = 0.5 * dt_;
+  const double half = 0.5 * dt_, drag = settled_since_ >= 0.0 ? options_.settle_damping : 0.0;
   auto kick = [&] {
     for (std::size_t i = 0; i < p_.owned; ++i)
       for (int a = 0; a < 3; ++a)
-        p_.u[i][a] += half * (p_.force[i][a] / p_.mass[i] - cell_.strain_rate[a] * p_.u[i][a]);
+        p_.u[i][a] += half * (p_.force[i][a] / p_.mass[i] - (cell_.strain_rate[a] + drag) * p_.u[i][a]);
   };
   kick();
   for (std::size_t i = 0; i < p_.owned; ++i)
@@ -184,6 +186,7 @@ EquilibriumCheck DemSystem::check() {
   c.phi_drift = phi_history_.front().first <= time_ - options_.phi_drift_window
                     ? std::abs(packing_fraction() - phi_history_.front().second)
                     : INFINITY;
+  if (options_.settle_damping > 0.0 && settled_since_ < 0.0 && c.phi_drift < options_.settle_drift) settled_since_ = time_;
   // Overlaps: a pair interpenetrated by the smaller radius means the run has blown up (all ranks decide together).
   std::string pairs;
   for (std::size_t i = 0; i < n; ++i)

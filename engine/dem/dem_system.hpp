@@ -43,7 +43,10 @@ namespace phistar::engine::dem {
 struct DemOptions {
   ContactLaw law;                      ///< stiffness is κ (linear, k_n = κ P d) or Ẽ/P (Hertz)
   Vec3 target_stress{1.0, 1.0, 1.0};   ///< prescribed σ_aa in units of P
-  double time_step_fraction = 0.02;    ///< dt / (small–small contact duration)
+  /// dt / (small–small contact duration): 1/20, the coarse end of PROTOCOL.md §3's 1/20–1/50. The final states
+  /// are equilibria either way; over 20 D20 and 20 D10 samples Φ* moved by +1.8e−4 ± 2.8e−4 and −1.5e−5 ± 8.6e−5
+  /// against 1/50 (bench/RESULTS.md, 2026-12-13), for 2.5× fewer steps.
+  double time_step_fraction = 0.05;
   double skin = 0.3;                   ///< neighbour-list skin, in d
   /// τ_c of the pressure controller, in τ. The affine stiffness overestimates a jammed disordered network's, so
   /// the real relaxation is slower than τ_c: with 1 τ a C01-like packing (N = 1372, κ = 1e4) still had a 1e−2
@@ -59,6 +62,14 @@ struct DemOptions {
   double kinetic_tolerance = 1e-8;     ///< kinetic energy per grain / (P d³)
   double phi_drift_tolerance = 1e-5;   ///< |ΔΦ| over the last phi_drift_window
   double phi_drift_window = 10.0;      ///< in τ
+  /// Settling: once |ΔΦ| over phi_drift_window falls below settle_drift, a drag of rate settle_damping (1/τ) acts on
+  /// the fluctuating velocities until the end (0: plain damped dynamics throughout). Contact dashpots damp a mode
+  /// of frequency ω at a rate ∝ ω², so the soft modes of a nearly rigid network ring for a long time after Φ has
+  /// settled; a drag damps them all alike. The final state is an equilibrium by the same criteria. The switch must
+  /// wait for Φ to stop creeping: at 1e−4 per 10 τ it fired during slow compactions and moved Φ* by up to 2e−3 in
+  /// 2 of 16 D20 samples; at 2e−5 no sample moved by more than 1.6e−4 (bench/RESULTS.md, 2026-12-13).
+  double settle_damping = 0.5;
+  double settle_drift = 2e-5;
 };
 
 /// One force-carrying contact, named by the grains' global ids (a < b).
@@ -101,6 +112,7 @@ struct DemSnapshot {
   bool cell_fixed = false;
   std::vector<std::pair<double, double>> phi_history;
   std::array<FixedPoint, GrainSums::kSize> sums{};
+  double settled_since = -1.0;  ///< time the settling drag switched on (−1: not yet)
 };
 
 /// The DEM time step: options.time_step_fraction of the contact duration of two grains of the smallest mass and
@@ -144,6 +156,8 @@ class DemSystem {
   double packing_fraction() const;
   Eigen::Matrix3d stress() const { return stress_; }
   double time() const { return time_; }
+  /// When the settling drag switched on (DemOptions::settle_damping), −1 while it has not.
+  double settled_since() const { return settled_since_; }
   double time_step() const { return dt_; }
   std::uint64_t steps() const { return steps_; }
   const PeriodicCell& cell() const { return cell_; }
@@ -181,6 +195,7 @@ class DemSystem {
   double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0, halo_ = 0.0, max_radius_ = 0.0;
   std::size_t grains_ = 0;
   bool cell_fixed_ = false;
+  double settled_since_ = -1.0;  ///< DemOptions::settle_damping: when it switched on (−1: not yet)
   std::uint64_t steps_ = 0;
   std::deque<std::pair<double, double>> phi_history_;  ///< (time, Φ) at each check
   std::uint64_t observe_every_ = 0;

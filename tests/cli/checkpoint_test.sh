@@ -27,6 +27,8 @@ growth_rate = 0.05
 stiffness = 1e4
 max_time = 40
 progress_interval = 2
+settle_drift = 0.05         # the settling drag switches on at 1 τ (ΔΦ ≤ 0.01 per τ at the rate cap): checkpoints carry it
+phi_drift_window = 1
 [output]
 checkpoint_steps = $2
 trajectory_steps = $3
@@ -44,6 +46,8 @@ same() {  # whole final states and trajectories, bit for bit, but the rank count
 check "the uninterrupted 2-rank run ends at the cap (exit 3) and took checkpoints" "[ $? -eq 3 ] && grep -q 'checkpoint  at' '$work/a.log'"
 steps=$(h5dump -d /particles/all/position/step -y -w 0 "$work/a/sample-0000/trajectory.h5" | grep -A1 DATA | tail -1 | tr -d ' ')
 check "the trajectory has a frame every 1500 steps from step 0 (H5MD step dataset)" "[ \"\$(echo '$steps' | cut -d, -f1-3)\" = '0,1500,3000' ]"
+check "the settling drag switched on before the first checkpoint" \
+  "grep -n 'settling\|checkpoint  at' '$work/a.log' | head -1 | grep -q settling"
 check "a finished sample keeps no checkpoint" "! ls '$work/a/sample-0000/' | grep -q checkpoint"
 "$phistar" run "$work/plain.toml" -o "$work/p" > "$work/p.log" 2>&1
 check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \

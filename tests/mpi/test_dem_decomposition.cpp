@@ -196,6 +196,9 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
   DemOptions options;
   options.initial_velocity_scale = 0.5;
   options.max_strain_rate = 0.05;
+  // The settling drag switches on at the check of step 250 (a drift window of 0.1 τ, any drift accepted), before the
+  // save: the restored systems must know it is on.
+  options.settle_damping = 0.5, options.phi_drift_window = 0.1, options.settle_drift = 1.0;
   const int steps = 2000, half = 1100;
   DemSystem reference(dense_binary(), options);
   for (int k = 0; k < steps; ++k) {
@@ -203,6 +206,8 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
     if (k % 250 == 0) reference.check();  // the Φ history is part of the state
   }
   const EquilibriumCheck ref_check = reference.check();
+  ASSERT_GT(reference.settled_since(), 0.0);
+  ASSERT_LT(reference.settled_since(), 0.5 * half * reference.time_step());
   const auto& r = reference.particles();
   std::map<std::int64_t, std::size_t> ref_index;
   for (std::size_t i = 0; i < r.owned; ++i) ref_index[r.gid[i]] = i;

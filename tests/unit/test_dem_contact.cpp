@@ -16,10 +16,10 @@ struct Collision {
 };
 
 /// Head-on collision of two grains (masses m1, m2, radii r1, r2) approaching at speed v, integrated in 1D with
-/// velocity Verlet at dt = duration / 100.
-Collision collide(const ContactLaw& law, double m1, double m2, double r1, double r2, double v) {
+/// velocity Verlet at dt = duration / steps.
+Collision collide(const ContactLaw& law, double m1, double m2, double r1, double r2, double v, double steps = 100.0) {
   const double m_eff = m1 * m2 / (m1 + m2), r_eff = r1 * r2 / (r1 + r2);
-  const double dt = law.contact_duration(m_eff, r_eff, v) / 100.0;
+  const double dt = law.contact_duration(m_eff, r_eff, v) / steps;
   double x1 = 0.0, x2 = r1 + r2 + 1e-3, v1 = v * m2 / (m1 + m2), v2 = -v * m1 / (m1 + m2);
   auto force = [&](double& f) {  // force on grain 2 (positive pushes it away)
     const double h = r1 + r2 - (x2 - x1);
@@ -69,12 +69,14 @@ TEST(ContactLaw, UndampedCollisionIsElasticWithHertzDuration) {
 
 TEST(ContactLaw, CriticalDampingGivesZeroRestitution) {
   for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
-    for (double mass2 : {1.0, 27.0}) {
-      const Collision c = collide(law, 1.0, mass2, 0.5, std::cbrt(mass2) * 0.5, 0.1);
-      std::printf("model %d, masses 1:%g: restitution %.2e\n", static_cast<int>(law.model), mass2, c.restitution);
-      // No rebound: the overlap decays (linear: e ~ 1e-13; Hertz, whose stiffness vanishes with h: ~5e-6).
-      EXPECT_LT(std::abs(c.restitution), 1e-4);
-    }
+    for (double mass2 : {1.0, 27.0})
+      for (double steps : {100.0, 20.0}) {  // 20: the DEM's default step (DemOptions::time_step_fraction 0.05)
+        const Collision c = collide(law, 1.0, mass2, 0.5, std::cbrt(mass2) * 0.5, 0.1, steps);
+        std::printf("model %d, masses 1:%g, %g steps per contact duration: restitution %.2e\n",
+                    static_cast<int>(law.model), mass2, steps, c.restitution);
+        // No rebound: the overlap decays (linear: e ~ 1e-13; Hertz, whose stiffness vanishes with h: ~5e-6).
+        EXPECT_LT(std::abs(c.restitution), 1e-4);
+      }
   }
 }
 

@@ -102,3 +102,36 @@ TEST(DemSystem, TheControllerDoesNotChatterWhenTheDashpotsOutweighTheSprings) {
   const double h = fcc_overlap(options.law);
   EXPECT_NEAR(dem.packing_fraction(), std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3), 1e-4 * h);
 }
+
+TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocitiesAtItsRate) {
+  // A dilute gas in a fixed cell (no contact within the test): Φ is constant, so the drag must switch on at the
+  // first check with a full drift window, and not before; before it the kinetic energy is conserved, after it it
+  // decays as exp(−2γ t).
+  HardSphereState gas = place_fcc(binary_composition(108, 3.0, 0.0), 0.01);
+  for (std::size_t i = 0; i < gas.size(); ++i)  // grains move < 0.4 d in 20 τ, gaps are ≈ 3 d
+    gas.velocity[i] = {0.02 * std::sin(1.0 * i), 0.02 * std::cos(2.0 * i), 0.02 * std::sin(3.0 * i + 1.0)};
+  DemOptions options;
+  options.initial_velocity_scale = 1.0;
+  options.settle_damping = 0.25;
+  DemSystem dem(gas, options);
+  dem.fix_cell(true);
+  auto kinetic = [&] {
+    const auto& p = dem.particles();
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.owned; ++i)
+      e += 0.5 * p.mass[i] * (p.u[i][0] * p.u[i][0] + p.u[i][1] * p.u[i][1] + p.u[i][2] * p.u[i][2]);
+    return e;
+  };
+  const double e0 = kinetic();
+  ASSERT_GT(e0, 0.0);
+  dem.run_until(9.0);
+  EXPECT_LT(dem.settled_since(), 0.0) << "switched on before a drift window had passed";
+  EXPECT_NEAR(kinetic(), e0, 1e-12 * e0);
+  dem.run_until(11.0);
+  ASSERT_GE(dem.settled_since(), options.phi_drift_window);
+  EXPECT_LT(dem.settled_since(), options.phi_drift_window + 0.5 + dem.time_step()) << "checks come every 0.5 τ";
+  const double t1 = dem.time(), e1 = kinetic();
+  dem.run_until(20.0);
+  EXPECT_NEAR(kinetic() / e1, std::exp(-2.0 * options.settle_damping * (dem.time() - t1)), 1e-4);
+  EXPECT_EQ(dem.check().max_overlap, 0.0) << "grains touch: the gas is not dilute";
+}
