@@ -8,7 +8,8 @@ Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result
 REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M),
 REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
 the monodisperse values shifted by +0.09, O'Hern's relation (shifted likewise) in green.
-Fits per p: ⟨Φ*⟩(N) = Φ∞ − δ0·N^−α (α free with ≥ 4 sizes when the data determine it — α in (0.05, 3), error below
+Fits per p, over the fast-assembly series (the paper's long-agitation A01 B11 C11 B21 D21 are tabled only):
+⟨Φ*⟩(N) = Φ∞ − δ0·N^−α (α free with ≥ 4 sizes when the data determine it — α in (0.05, 3), error below
 itself, δ0 > 0 — else fixed at 1/2, said in the output with the rejected free fit) and the
 width w(N) = w0·N^−Ω from the standard deviations (≥ 3 sizes). Uses Debian's numpy, scipy and matplotlib.
 """
@@ -38,6 +39,9 @@ PAPER = {
     "D20": (0.7, 704, 20, 0.7165, 1.2e-3), "D21": (0.7, 704, 20, 0.7185, 1.05e-3),
     "E20": (0.7, 352, 40, 0.7143, 2e-3),
 }
+# The paper's long-agitation series: a different protocol (more ordered / denser states), so they are tabled but
+# kept out of the N-scaling fits and Figure 3, which are of the fast-assembly limit (PROTOCOL.md §2).
+LONG_AGITATION = {"A01", "B11", "C11", "B21", "D21"}
 OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
 MONO_SHIFT = 0.09
 
@@ -134,9 +138,11 @@ def main(argv=None):
             cmp = "— | —"
         lines.append(f"| {s['job']} | {s['p']} | {s['n']} | {m} | {mean:.5f} | {std:.5f} | {cmp} | {s['equilibrated']} |")
 
+    fast = [s for s in series if s["job"] not in LONG_AGITATION]
+    left_out = sorted(s["job"] for s in series if s["job"] in LONG_AGITATION)
     fits = {}
-    for p in sorted({s["p"] for s in series}):
-        group = sorted([s for s in series if s["p"] == p], key=lambda s: s["n"])
+    for p in sorted({s["p"] for s in fast}):
+        group = sorted([s for s in fast if s["p"] == p], key=lambda s: s["n"])
         n = [s["n"] for s in group]
         if len(set(n)) < 2:
             continue
@@ -151,6 +157,8 @@ def main(argv=None):
         json.dump(fits, f, indent=2, default=float)
     with open(os.path.join(args.output, "table1.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+        if left_out:
+            f.write(f"\nLong-agitation series, not in the fits nor in Figure 3: {', '.join(left_out)}\n")
         for p, fit in fits.items():
             ph = fit["phi_fit"]
             alpha = "α = 1/2 fixed" if ph.get("alpha_fixed") else f"α = {ph['alpha']:.3f} ± {ph['alpha_err']:.3f}"
@@ -165,8 +173,8 @@ def main(argv=None):
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=100)
     colours = {0.0: "tab:blue", 0.5: "tab:red", 0.7: "tab:purple"}
-    for p in sorted({s["p"] for s in series}):
-        group = sorted([s for s in series if s["p"] == p], key=lambda s: s["n"])
+    for p in sorted({s["p"] for s in fast}):
+        group = sorted([s for s in fast if s["p"] == p], key=lambda s: s["n"])
         shift = MONO_SHIFT if p == 0.0 else 0.0
         x = [s["n"] ** -0.5 for s in group]
         y = [float(np.mean(s["phi"])) + shift for s in group]

@@ -21,6 +21,7 @@ growth_rate = 0.05
 [dem]
 max_time = 15
 progress_interval = 5
+time_step_fraction = 0.02   # ~1.3 s per sample: long enough for the kill below to land inside one
 [series]
 samples = 3
 JOB
@@ -49,7 +50,6 @@ for _ in $(seq 1 600); do
   [ -s "$work/b/sample-0000/result.json" ] && grep -q '(sample 1,' "$work/b.log" && break
   sleep 0.1
 done
-sleep 0.3
 kill -9 $pid 2> /dev/null
 wait $pid 2> /dev/null
 check "the kill landed inside sample 1" "[ ! -e '$work/b/sample-0001/result.json' ] && [ ! -e '$work/b/series.csv' ]"
