@@ -67,7 +67,8 @@ struct DemOptions {
   /// of frequency ω at a rate ∝ ω², so the soft modes of a nearly rigid network ring for a long time after Φ has
   /// settled; a drag damps them all alike. The final state is an equilibrium by the same criteria. The switch must
   /// wait for Φ to stop creeping: at 1e−4 per 10 τ it fired during slow compactions and moved Φ* by up to 2e−3 in
-  /// 2 of 16 D20 samples; at 2e−5 no sample moved by more than 1.6e−4 (bench/RESULTS.md, 2026-12-13).
+  /// 2 of 16 D20 samples; at 2e−5, 39 of 40 D20/D10 samples moved by ≤ 1.6e−4, one by −6.4e−4, the series means by
+  /// ≤ 6e−5 (bench/RESULTS.md, 2026-12-13).
   double settle_damping = 0.5;
   double settle_drift = 2e-5;
 };
