@@ -39,7 +39,8 @@ check(f"width fit recovers Ω = 0.55 (got {wf['omega']:.3f} ± {wf['omega_err']:
 with tempfile.TemporaryDirectory() as tmp:
     dirs = []
     for job, p, N, phis in [("E20", 0.7, 352, [0.712, 0.716, 0.714]), ("D20", 0.7, 704, [0.716, 0.7155]),
-                            ("C20", 0.7, 1372, [0.7168, 0.7162]), ("C00", 0.0, 1372, [0.635, 0.637])]:
+                            ("C20", 0.7, 1372, [0.7168, 0.7162]), ("C00", 0.0, 1372, [0.635, 0.637]),
+                            ("D21", 0.7, 704, [0.7185, 0.719])]:  # long agitation: tabled, not fitted
         d = os.path.join(tmp, job)
         os.makedirs(os.path.join(d, "sample-0000"))
         with open(os.path.join(d, "series.csv"), "w") as f:
@@ -59,6 +60,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("table lists every series with the paper's value", all(j in table for j in ("E20", "D20", "C20", "C00")) and "0.7143 ± 0.002" in table)
     fits = json.load(open(os.path.join(report, "fss.json")))
     check("a fit for p = 0.7 (3 sizes, α fixed)", "0.7" in fits and fits["0.7"]["phi_fit"].get("alpha_fixed") is True)
+    check("the long-agitation D21 is tabled but not fitted", "| D21 |" in table and fits["0.7"]["sizes"] == [352, 704, 1372]
+          and "not in the fits" in table)
     png = os.path.join(report, "figure3.png")
     with open(png, "rb") as f:
         head = f.read(24)
