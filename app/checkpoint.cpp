@@ -16,7 +16,8 @@ namespace phistar::app {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr std::int64_t kFormat = 3;  // 2: 18 exact sums (the affine viscosity); 3: settled_since
+// 2: 18 exact sums (the affine viscosity); 3: settled_since; 4: stiffness_stages
+constexpr std::int64_t kFormat = 4;
 
 /// FNV-1a over the bytes of the restart group (names and values, in name order), but the checksums themselves.
 std::int64_t globals_checksum(const io::StateFile& f) {
@@ -88,6 +89,9 @@ std::string write_checkpoint(const fs::path& dir, const decomposition::Communica
   f.checkpoint_values["strain_rate"] = {s.cell.strain_rate.begin(), s.cell.strain_rate.end()};
   f.checkpoint_values["time"] = {s.time};
   f.checkpoint_values["settled_since"] = {s.settled_since};
+  auto& stages = f.checkpoint_values["stiffness_stages"];  // (κ, τ, steps) of each stage begun
+  for (const auto& st : s.stages)
+    stages.push_back(st.level), stages.push_back(st.time), stages.push_back(static_cast<double>(st.steps));
   auto& history = f.checkpoint_values["phi_history"];
   for (const auto& [t, phi] : s.phi_history) history.push_back(t), history.push_back(phi);
   f.checkpoint_values["seed"] = {seed.phi1, seed.collisions_per_grain, seed.growth_rate};
@@ -146,6 +150,10 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       for (int a = 0; a < 3; ++a) s.cell.length[a] = length[a], s.cell.strain_rate[a] = rate[a];
       s.time = values(f, "time", 1)[0];
       s.settled_since = values(f, "settled_since", 1)[0];
+      const auto& stages = values(f, "stiffness_stages", 0);
+      if (stages.empty() || stages.size() % 3 != 0) throw std::runtime_error("/checkpoint/stiffness_stages has the wrong length");
+      for (std::size_t k = 0; k < stages.size(); k += 3)
+        s.stages.push_back({stages[k], stages[k + 1], static_cast<std::uint64_t>(stages[k + 2])});
       s.steps = static_cast<std::uint64_t>(one(f, "steps"));
       s.cell_fixed = one(f, "cell_fixed") != 0;
       const auto& history = values(f, "phi_history", 0);

@@ -88,6 +88,23 @@ void report_blow_up(const fs::path& dir, const decomposition::Communicator& comm
                "checkpoints are kept\n", comm.rank(), what, static_cast<unsigned long long>(dem.steps()), path.c_str());
 }
 
+/// ", from 1000 by 10x" when the compaction starts softer than the job's κ (DemOptions::continuation_start).
+std::string continuation_text(const engine::dem::DemSystem& dem, const engine::dem::DemOptions& options) {
+  if (dem.stiffness_stages().front().level == options.law.level()) return "";
+  char text[96];
+  std::snprintf(text, sizeof text, " (continuation from %g by %gx)", dem.stiffness_stages().front().level,
+                options.continuation_factor);
+  return text;
+}
+
+/// The continuation's stages for result.json: κ and where each began.
+nlohmann::ordered_json stages_json(const engine::dem::DemSystem& dem) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& st : dem.stiffness_stages())
+    out.push_back({{"kappa", st.level}, {"from_tau", st.time}, {"from_step", st.steps}});
+  return out;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -160,9 +177,9 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   restart.reset();
   const double interval = job.dem.progress_interval, cap = job.dem.max_time;
   if (root)
-    std::printf("  dem         %s contacts, kappa = %g, dt = %.3g tau; %s; progress every %g tau, cap %g tau\n",
+    std::printf("  dem         %s contacts, kappa = %g%s, dt = %.3g tau; %s; progress every %g tau, cap %g tau\n",
                 options.law.model == engine::dem::ContactModel::hertz ? "Hertz" : "linear", job.dem.stiffness_level,
-                dem.time_step(), partition->describe().c_str(), interval, cap);
+                continuation_text(dem, options).c_str(), dem.time_step(), partition->describe().c_str(), interval, cap);
   const auto dem0 = std::chrono::steady_clock::now();
   const double tau0 = dem.time();
   std::optional<TrajectoryWriter> trajectory;
@@ -181,6 +198,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   auto last_checkpoint = std::chrono::steady_clock::now();
   std::uint64_t last_checkpoint_steps = dem.steps();
   bool settling = dem.settled_since() >= 0.0;
+  std::size_t stages = dem.stiffness_stages().size();
   while (!c.equilibrated && dem.time() < cap) {
     try {
       c = dem.run_until(std::min(dem.time() + interval, cap));
@@ -196,6 +214,17 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
       std::printf("  settling    Phi drift below %g over %g tau at tau %.1f: drag %g / tau on the fluctuating velocities\n",
                   options.settle_drift, options.phi_drift_window, dem.settled_since(), options.settle_damping);
     settling = dem.settled_since() >= 0.0;
+    if (root && dem.stiffness_stages().size() > stages) {
+      const auto& now = dem.stiffness_stages().back();
+      engine::dem::DemOptions at = options;
+      at.law.stiffness = at.law.stiffness_at(now.level);
+      std::printf("  stiffness   equilibrated at kappa = %g (tau %.1f, %llu steps): kappa ramps to %g over %g tau, "
+                  "dt to %.3g tau\n",
+                  dem.stiffness_stages()[dem.stiffness_stages().size() - 2].level, now.time,
+                  static_cast<unsigned long long>(now.steps), now.level, options.continuation_ramp,
+                  engine::dem::time_step(at));
+    }
+    stages = dem.stiffness_stages().size();
     if (root) {
       std::printf("  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
                   "(%.0f s; at most %.0f s more to the cap)\n",
@@ -241,6 +270,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
                    {"equilibrated", c.equilibrated ? 1.0 : 0.0}, {"time", dem.time()},
                    {"steps", static_cast<double>(dem.steps())}, {"coordination", z}, {"coordination_star", z_star},
                    {"rattler_fraction", rattler_fraction}, {"stress_error", c.stress_error},
+                   {"stiffness_level", dem.contact_law().level()},  // κ of the forces (a continuation cut short: softer)
                    {"max_unbalanced_force", c.max_force}};
   f.observables.merge(statistics_observables(stats));
   f.observable_arrays["force_histogram"] = std::vector<double>(stats.histogram.begin(), stats.histogram.end());
@@ -280,6 +310,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
       {"steps", dem.steps()},
       {"tau", dem.time()},
       {"settled_since_tau", dem.settled_since() >= 0.0 ? nlohmann::ordered_json(dem.settled_since()) : nlohmann::ordered_json(nullptr)},
+      {"stiffness_stages", stages_json(dem)},
       {"wall_seconds", wall},
       {"ranks", comm.size()},
       {"partition", partition->describe()},

@@ -25,6 +25,7 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   std::int32_t status = 0;
   std::array<double, 3> edges{0, 0, 0};
   std::array<double, 3> rate{0, 0, 0};
+  double level = 0.0;
   if (root) {
     try {
       f = io::read_state_file(state_path);
@@ -48,6 +49,12 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   comm.broadcast(rate);
   if (!root) options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
   options.initial_velocity_scale = 1.0;  // the stored velocities as they are
+  // The forces at the stiffness the state was left at (a stiffness continuation cut short by the cap ends softer
+  // than the job's κ), without a continuation of its own.
+  if (auto it = f.observables.find("stiffness_level"); root && it != f.observables.end()) level = it->second;
+  comm.broadcast(std::span<double>(&level, 1));
+  if (level > 0.0) options.law.stiffness = options.law.stiffness_at(level);
+  options.continuation_start = 0.0;
   auto partition = std::make_shared<decomposition::RankGrid>(decomposition::RankGrid::dims_for(comm.size(), edges));
   decomposition::MpiDomain domain(comm, partition);
   engine::dem::DemSystem dem(f.state, options, domain, edges);

@@ -294,6 +294,9 @@ void read_dem(const toml::table& root, Job& job) {
   const auto pwin = s.number("phi_drift_window", 0.0, 1e6, true, false, "in τ");
   const auto settle = s.number("settle_damping", 0.0, 1e3, false, false, "drag rate (1/τ) on the fluctuating velocities once Φ has settled (0: none)");
   const auto settle_drift = s.number("settle_drift", 0.0, 1.0, true, false, "|ΔΦ| over phi_drift_window below which the settling drag switches on");
+  const auto cstart = s.number("continuation_start", 0.0, 1e9, false, false, "stiffness level κ of the first continuation stage (0: none)");
+  const auto cfactor = s.number("continuation_factor", 1.0, 1e3, true, false, "κ ratio between continuation stages");
+  const auto cramp = s.number("continuation_ramp", 0.0, 1e3, false, false, "τ over which κ rises from one stage to the next");
   const auto tmax = s.number("max_time", 0.0, 1e9, true, false, "cap of the compaction time, in τ");
   const auto every = s.number("progress_interval", 0.0, 1e9, true, false, "τ between progress lines");
   const auto partition = s.choice("partition", {"grid", "metis"});
@@ -329,6 +332,12 @@ void read_dem(const toml::table& root, Job& job) {
   if (pwin) o.phi_drift_window = *pwin;
   if (settle) o.settle_damping = *settle;
   if (settle_drift) o.settle_drift = *settle_drift;
+  if (cstart) o.continuation_start = *cstart;
+  if (cfactor) o.continuation_factor = *cfactor;
+  if (cramp) o.continuation_ramp = *cramp;
+  if (o.continuation_start > 0.0 && (o.continuation_start < 10.0 || o.continuation_start > d.stiffness_level))
+    s.fail("continuation_start", s.take("continuation_start"),
+           "must be 0 (no continuation) or in [10, stiffness = " + fmt(d.stiffness_level) + "]");
   if (tmax) d.max_time = *tmax;
   if (every) d.progress_interval = *every;
   if (d.max_time <= o.phi_drift_window)
@@ -641,6 +650,9 @@ std::string Job::to_toml() const {
                                    {"phi_drift_window", o.phi_drift_window},
                                    {"settle_damping", o.settle_damping},
                                    {"settle_drift", o.settle_drift},
+                                   {"continuation_start", o.continuation_start},
+                                   {"continuation_factor", o.continuation_factor},
+                                   {"continuation_ramp", o.continuation_ramp},
                                    {"max_time", dem.max_time},
                                    {"progress_interval", dem.progress_interval},
                                    {"partition", dem.partition}});

@@ -55,6 +55,11 @@ struct ContactLaw {
                            : force_of<ContactModel::hertz, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c);
   }
 
+  /// The stiffness level κ of PROTOCOL.md §3 (h/d ~ 1/κ at P = 1): k_n for the linear law, Ẽ^{2/3} for Hertz.
+  double level() const { return model == ContactModel::linear ? stiffness : std::cbrt(stiffness * stiffness); }
+  /// The stiffness of this law at level κ.
+  double stiffness_at(double level) const { return model == ContactModel::linear ? level : std::pow(level, 1.5); }
+
   /// Tangent stiffness df/dh of the elastic part at overlap h.
   double tangent_stiffness(double h, double r_eff) const {
     return model == ContactModel::linear ? stiffness : stiffness * std::sqrt(r_eff * h);

@@ -52,6 +52,10 @@ void DemSystem::restore(const DemSnapshot& snapshot) {
   time_ = snapshot.time, steps_ = snapshot.steps, cell_fixed_ = snapshot.cell_fixed;
   settled_since_ = snapshot.settled_since;
   phi_history_.assign(snapshot.phi_history.begin(), snapshot.phi_history.end());
+  final_level_ = options_.law.level();
+  stages_ = snapshot.stages;
+  if (stages_.empty()) stages_.push_back({final_level_, 0.0, 0});
+  options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
   set_up();
   // The forces and sums of the saved step, not recomputed: they hold the strain rates of that step.
   sums_.v = snapshot.sums;
@@ -65,6 +69,7 @@ DemSnapshot DemSystem::snapshot(bool with_grains) const {
   s.cell = cell_;
   s.time = time_, s.steps = steps_, s.cell_fixed = cell_fixed_;
   s.settled_since = settled_since_;
+  s.stages = stages_;
   s.phi_history.assign(phi_history_.begin(), phi_history_.end());
   s.sums = sums_.v;
   return s;
@@ -75,6 +80,14 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
   domain_->broadcast(cell_.length);
   for (auto& u : p_.u)
     for (double& c : u) c *= options_.initial_velocity_scale;
+  final_level_ = options_.law.level();
+  const double first = options_.continuation_start;
+  if (first > 0.0 && !(options_.continuation_factor > 1.0))
+    throw std::invalid_argument("DEM stage: the stiffness continuation needs a factor above 1");
+  if (first > final_level_)
+    throw std::invalid_argument("DEM stage: the stiffness continuation starts above the contact law's stiffness level");
+  stages_ = {{first > 0.0 ? first : final_level_, 0.0, 0}};
+  options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
   set_up();
   compute_forces();
 }
@@ -94,6 +107,7 @@ void DemSystem::set_up() {
   solid_volume_ = from_fixed(sums[0]);
   mean_diameter_ = from_fixed(sums[1]) / static_cast<double>(grains_);
   max_radius_ = r_max;
+  m_min_ = m_min, r_min_ = r_min;
   // The longest neighbour cutoff, padded by 1e−12 relative so that the ghost test (reduced coordinates) and the
   // list test (real distances), which round differently, can never disagree on a pair at the cutoff.
   halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
@@ -136,6 +150,8 @@ void DemSystem::update_strain_rates() {
 }
 
 void DemSystem::step() {
+  // On a continuation ramp κ and dt follow the clock (a function of time_ alone: a restart recomputes them).
+  if (stages_.size() > 1) apply_level(level_at(time_));
   const double half = 0.5 * dt_, drag = settled_since_ >= 0.0 ? options_.settle_damping : 0.0;
   auto kick = [&] {
     for (std::size_t i = 0; i < p_.owned; ++i)
@@ -208,7 +224,29 @@ EquilibriumCheck DemSystem::check() {
                       pairs);
   c.equilibrated = c.max_force < options_.force_tolerance && c.stress_error < options_.stress_tolerance &&
                    c.kinetic_per_grain < options_.kinetic_tolerance && c.phi_drift < options_.phi_drift_tolerance;
+  c.equilibrated = c.equilibrated && !ramping(time_);
+  if (c.equilibrated && stages_.back().level < final_level_) {  // an equilibrium of a softer stage: stiffen
+    set_stage(std::min(final_level_, stages_.back().level * options_.continuation_factor));
+    c.equilibrated = false;
+  }
   return c;
+}
+
+void DemSystem::set_stage(double level) {
+  stages_.push_back({level, time_, steps_});
+  phi_history_.clear();  // Φ moves as the stiffer network expands: the drift criterion starts again
+}
+
+double DemSystem::level_at(double t) const {
+  const StiffnessStage& now = stages_.back();
+  if (!ramping(t)) return now.level;
+  const double before = stages_[stages_.size() - 2].level;
+  return before * std::pow(now.level / before, (t - now.time) / options_.continuation_ramp);
+}
+
+void DemSystem::apply_level(double level) {
+  options_.law.stiffness = options_.law.stiffness_at(level);
+  dt_ = dem::time_step(options_, m_min_, r_min_);
 }
 
 NetworkStatistics DemSystem::statistics(std::vector<double>* sensitivity) {

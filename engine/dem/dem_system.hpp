@@ -71,6 +71,25 @@ struct DemOptions {
   /// ≤ 6e−5 (bench/RESULTS.md, 2026-12-13).
   double settle_damping = 0.5;
   double settle_drift = 2e-5;
+  /// Stiffness continuation: the compaction starts at stiffness level κ = continuation_start (0: at the law's own)
+  /// and, each time every criterion holds, multiplies κ by continuation_factor (the last stage at the law's κ), so
+  /// the final state is an equilibrium at the law's stiffness. Why: the approach to jamming is a creep set by
+  /// τ = √(m/(P d)), not by the contacts, while the step count per τ grows as √κ; the creep is done where steps
+  /// are cheap, then each stiffer stage only relaxes an already jammed network. Each stage has its own time step
+  /// (time_step_fraction of its contact duration) and a fresh Φ-drift window.
+  double continuation_start = 0.0;
+  double continuation_factor = 10.0;
+  /// τ over which κ rises geometrically from one stage to the next (dt following it). A jump by 10 at once unloads
+  /// the whole network (the stress jumps 10×, the cell overshoots, every grain lost its contacts in a D10 sample)
+  /// and re-jams it elsewhere; a ramp lets the controller follow quasi-statically.
+  double continuation_ramp = 5.0;
+};
+
+/// One stage of the stiffness continuation: its level κ and when it began.
+struct StiffnessStage {
+  double level = 0.0;
+  double time = 0.0;
+  std::uint64_t steps = 0;
 };
 
 /// One force-carrying contact, named by the grains' global ids (a < b).
@@ -114,6 +133,7 @@ struct DemSnapshot {
   std::vector<std::pair<double, double>> phi_history;
   std::array<FixedPoint, GrainSums::kSize> sums{};
   double settled_since = -1.0;  ///< time the settling drag switched on (−1: not yet)
+  std::vector<StiffnessStage> stages;  ///< the continuation's stages so far (empty: one stage at the law's κ)
 };
 
 /// The DEM time step: options.time_step_fraction of the contact duration of two grains of the smallest mass and
@@ -159,6 +179,11 @@ class DemSystem {
   double time() const { return time_; }
   /// When the settling drag switched on (DemOptions::settle_damping), −1 while it has not.
   double settled_since() const { return settled_since_; }
+  /// The stiffness-continuation stages begun so far, the current one last (DemOptions::continuation_start); one
+  /// stage at the law's κ when there is no continuation.
+  const std::vector<StiffnessStage>& stiffness_stages() const { return stages_; }
+  /// The contact law in force now (the current stage's stiffness).
+  const ContactLaw& contact_law() const { return options_.law; }
   double time_step() const { return dt_; }
   std::uint64_t steps() const { return steps_; }
   const PeriodicCell& cell() const { return cell_; }
@@ -184,6 +209,15 @@ class DemSystem {
   /// first distribution.
   void set_up();
   void restore(const DemSnapshot& snapshot);
+  /// Begins stage `level` of the continuation: κ ramps up to it from the next step on.
+  void set_stage(double level);
+  /// κ at time t: the current stage's, or on the ramp to it.
+  double level_at(double t) const;
+  bool ramping(double t) const {
+    return stages_.size() > 1 && t < stages_.back().time + options_.continuation_ramp;
+  }
+  /// The law's stiffness and the time step at level κ.
+  void apply_level(double level);
 
   std::unique_ptr<Domain> own_domain_;  ///< the SerialDomain of the one-process constructor
   Domain* domain_;
@@ -197,6 +231,9 @@ class DemSystem {
   std::size_t grains_ = 0;
   bool cell_fixed_ = false;
   double settled_since_ = -1.0;  ///< DemOptions::settle_damping: when it switched on (−1: not yet)
+  double final_level_ = 0.0;     ///< the law's κ: the last stage of the continuation
+  double m_min_ = 1.0, r_min_ = 0.5;  ///< of the smallest grains: the time step's contact duration
+  std::vector<StiffnessStage> stages_;
   std::uint64_t steps_ = 0;
   std::deque<std::pair<double, double>> phi_history_;  ///< (time, Φ) at each check
   std::uint64_t observe_every_ = 0;

@@ -3,7 +3,7 @@
 # (SIGKILL to its whole process group) once two checkpoints exist; the rerun continues from the latest one and
 # writes bitwise the final state of an uninterrupted run — on 2 ranks, and on 1 rank from the 2-rank checkpoint.
 # A truncated or corrupted latest checkpoint is reported and the previous one is used, again bitwise. Checkpoints
-# do not change the trajectory, and a finished sample keeps none. The trajectory file (a frame every 1500 steps)
+# do not change the trajectory, and a finished sample keeps none. The kill comes on a stiffness-continuation ramp. The trajectory file (a frame every 1500 steps)
 # of a resumed run is bitwise the uninterrupted one's (frames after the checkpoint are dropped on resume).
 set -u
 phistar=$1
@@ -29,6 +29,14 @@ max_time = 40
 progress_interval = 2
 settle_drift = 0.05         # the settling drag switches on at 1 τ (ΔΦ ≤ 0.01 per τ at the rate cap): checkpoints carry it
 phi_drift_window = 1
+# A stiffness continuation 1e3 → 1e4 whose second stage begins once the loose criteria below hold (the packing
+# jammed, ~10 τ) and whose ramp outlasts the cap: the checkpoints after it hold a stage history and a κ in motion.
+continuation_start = 1e3
+continuation_ramp = 100
+force_tolerance = 1
+stress_tolerance = 0.5
+kinetic_tolerance = 1
+phi_drift_tolerance = 1
 [output]
 checkpoint_steps = $2
 trajectory_steps = $3
@@ -48,6 +56,8 @@ steps=$(h5dump -d /particles/all/position/step -y -w 0 "$work/a/sample-0000/traj
 check "the trajectory has a frame every 1500 steps from step 0 (H5MD step dataset)" "[ \"\$(echo '$steps' | cut -d, -f1-3)\" = '0,1500,3000' ]"
 check "the settling drag switched on before the first checkpoint" \
   "grep -n 'settling\|checkpoint  at' '$work/a.log' | head -1 | grep -q settling"
+check "the second stiffness stage began, and checkpoints were taken on its ramp" \
+  "grep -A100000 '^  stiffness' '$work/a.log' | grep -q 'checkpoint  at'"
 check "a finished sample keeps no checkpoint" "! ls '$work/a/sample-0000/' | grep -q checkpoint"
 "$phistar" run "$work/plain.toml" -o "$work/p" > "$work/p.log" 2>&1
 check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \
@@ -55,8 +65,8 @@ check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed
 
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
 pid=$!
-for _ in $(seq 1 600); do
-  [ "$(ls "$work/b/sample-0000/" 2> /dev/null | grep -c '^checkpoint-.*\.h5$')" -ge 2 ] && break
+for _ in $(seq 1 1200); do  # two checkpoints on the ramp
+  [ "$(grep -A100000 '^  stiffness' "$work/b.log" 2> /dev/null | grep -c 'checkpoint  at')" -ge 2 ] && break
   sleep 0.05
 done
 # SIGKILL to mpiexec and to both ranks at once (Open MPI puts the ranks in process groups of their own), and
@@ -90,7 +100,8 @@ check "a corrupted checkpoint (8 bytes overwritten) is reported" "grep -q \"$(ba
 check "and the run resumed from the previous one = uninterrupted, bitwise" "same a e"
 
 write_job "$work/other.toml" 1 1500
-sed -i 's/stiffness = 1e4/stiffness = 5e3/' "$work/other.toml"  # a longer time step: its checkpoints have fewer steps than the rejected ones
+sed -i -e 's/stiffness = 1e4/stiffness = 5e3/' -e 's/continuation_start = 1e3/continuation_start = 5e2/' \
+  "$work/other.toml"  # a longer time step: its checkpoints have fewer steps than the rejected ones
 "$phistar" run "$work/other.toml" -o "$work/g" > "$work/g2.log" 2>&1
 check "a checkpoint of a different job is not used: the sample starts again" \
   "grep -q 'made by a different job' '$work/g2.log' && ! grep -q 'continuing from' '$work/g2.log' && grep -q 'LS growth' '$work/g2.log'"

@@ -58,6 +58,15 @@ check "stats recomputes the statistics of a final state" "[ $rc -eq 0 ] && grep 
 count() { grep -o "\"$1\": [0-9]*" "$2" | head -1; }
 check "stats finds the run's contacts and rattlers" \
   "[ \"\$(count contacts '$work/stats.json')\" = \"\$(count contacts '$work/run/sample-0000/result.json')\" ] && [ \"\$(count rattlers '$work/stats.json')\" = \"\$(count rattlers '$work/run/sample-0000/result.json')\" ]"
+# A stiffness continuation 1e3 → 1e4: two stages in result.json; stats recomputes the forces at the final κ.
+sed 's/^stiffness = 1e4/stiffness = 1e4\ncontinuation_start = 1e3/' "$work/tiny.toml" > "$work/cont.toml"
+"$phistar" run "$work/cont.toml" -o "$work/cont" > "$work/cont.txt"; rc=$?
+field() { /usr/bin/python3 -c "import json, sys; d = json.load(open(sys.argv[1])); print($2)" "$1"; }
+check "a continuation run equilibrates through two stages, printed and in result.json" \
+  "[ $rc -eq 0 ] && grep -q '^  stiffness   equilibrated at kappa = 1000' '$work/cont.txt' && [ \"\$(field '$work/cont/sample-0000/result.json' \"[s['kappa'] for s in d['stiffness_stages']]\")\" = '[1000.0, 10000.0]' ]"
+"$phistar" stats "$work/cont/sample-0000/final.h5" -o "$work/cont-stats.json" > /dev/null; rc=$?
+check "stats of a continuation's final state: the run's forces (final κ, not the first stage's)" \
+  "[ $rc -eq 0 ] && [ \"\$(field '$work/cont-stats.json' \"'%.6g' % d['statistics']['F']['11']\")\" = \"\$(field '$work/cont/sample-0000/result.json' \"'%.6g' % d['statistics']['F']['11']\")\" ]"
 "$phistar" stats "$src/jobs/demo.toml" 2> "$work/err5.txt"; rc=$?
 check "stats of a non-HDF5 file exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'cannot open as an HDF5 file' '$work/err5.txt'"
 "$phistar" stats "$work/demo.h5" 2> "$work/err6.txt"; rc=$?

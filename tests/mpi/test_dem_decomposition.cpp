@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -188,26 +189,20 @@ TEST(Decomposition, TrajectoryIsBitwiseTheSameOnOneAndTwoRanksAndEveryGrainOwned
   }
 }
 
-TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
-  // Checkpoint / restart at the engine level: 2 ranks run half the steps, save, and the saved state is continued
-  // on 2 ranks (grains all handed to rank 0, as from a file) and on one process; both end bitwise on the
-  // uninterrupted one-process run — even though the neighbour lists are rebuilt at other moments.
+namespace {
+/// Checkpoint / restart at the engine level: 2 ranks run `half` of `steps` steps (a check every 250), save, and the
+/// saved state is continued on 2 ranks (grains all handed to rank 0, as from a file) and on one process; both must
+/// end bitwise on the uninterrupted one-process run — even though the neighbour lists are rebuilt at other moments.
+/// `saved_state` checks that the save caught what the case is about.
+void expect_snapshot_continues_bitwise(const DemOptions& options, int steps, int half,
+                                       const std::function<void(const DemSnapshot&)>& saved_state) {
   const auto world = Communicator::world();
-  DemOptions options;
-  options.initial_velocity_scale = 0.5;
-  options.max_strain_rate = 0.05;
-  // The settling drag switches on at the check of step 250 (a drift window of 0.1 τ, any drift accepted), before the
-  // save: the restored systems must know it is on.
-  options.settle_damping = 0.5, options.phi_drift_window = 0.1, options.settle_drift = 1.0;
-  const int steps = 2000, half = 1100;
   DemSystem reference(dense_binary(), options);
   for (int k = 0; k < steps; ++k) {
     reference.step();
     if (k % 250 == 0) reference.check();  // the Φ history is part of the state
   }
   const EquilibriumCheck ref_check = reference.check();
-  ASSERT_GT(reference.settled_since(), 0.0);
-  ASSERT_LT(reference.settled_since(), 0.5 * half * reference.time_step());
   const auto& r = reference.particles();
   std::map<std::int64_t, std::size_t> ref_index;
   for (std::size_t i = 0; i < r.owned; ++i) ref_index[r.gid[i]] = i;
@@ -231,6 +226,7 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
     if (k % 250 == 0) first.check();
   }
   DemSnapshot saved = first.snapshot();
+  saved_state(saved);
   // All grains to rank 0, as a restart from a file read on one rank would give them.
   std::vector<std::byte> bytes(saved.grains.size() * sizeof(GrainRecord));
   std::memcpy(bytes.data(), saved.grains.data(), bytes.size());
@@ -263,4 +259,33 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
     EXPECT_EQ(differences(alone), 0) << "2 ranks → 1 process: the continued run differs";
     EXPECT_EQ(alone.time(), reference.time());
   }
+}
+}  // namespace
+
+TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
+  DemOptions options;
+  options.initial_velocity_scale = 0.5;
+  options.max_strain_rate = 0.05;
+  // The settling drag switches on at the check of step 250 (a drift window of 0.1 τ, any drift accepted), before the
+  // save: the restored systems must know it is on.
+  options.settle_damping = 0.5, options.phi_drift_window = 0.1, options.settle_drift = 1.0;
+  expect_snapshot_continues_bitwise(options, 2000, 1100, [](const DemSnapshot& saved) {
+    ASSERT_GT(saved.settled_since, 0.0) << "the save came before the drag switched on";
+  });
+}
+
+TEST(Decomposition, ASnapshotTakenOnAStiffnessRampContinuesBitwise) {
+  // Stiffness continuation κ/100 → κ/10 → κ with criteria that always hold (the stages follow each other at the
+  // checks of steps 250 and 750) and 2 τ ramps: the save at step 1100 falls on the ramp to κ, where κ and dt change
+  // every step — a restart must recompute them from the clock alone.
+  DemOptions options;
+  options.initial_velocity_scale = 0.5;
+  options.max_strain_rate = 0.05;
+  options.force_tolerance = options.stress_tolerance = options.kinetic_tolerance = options.phi_drift_tolerance = 1e9;
+  options.phi_drift_window = 0.1;
+  options.continuation_start = options.law.level() / 100.0, options.continuation_ramp = 2.0;
+  expect_snapshot_continues_bitwise(options, 2000, 1100, [&](const DemSnapshot& saved) {
+    ASSERT_EQ(saved.stages.size(), 3u) << "the save came before the last stage began";
+    ASSERT_LT(saved.time, saved.stages.back().time + options.continuation_ramp) << "the save came after the ramp";
+  });
 }

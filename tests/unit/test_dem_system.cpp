@@ -44,6 +44,37 @@ TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
   }
 }
 
+TEST(DemSystem, AStiffnessContinuationEndsOnTheAnalyticEquilibriumOfTheFinalStiffness) {
+  // Stages κ/100 → κ/10 → κ: each begins once the previous one met every criterion, κ ramps over
+  // continuation_ramp, and the run ends on the FCC oracle of the law's own stiffness, at its time step.
+  for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e5, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
+    HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+    DemOptions options;
+    options.law = law;
+    const double level = law.level();
+    options.continuation_start = level / 100.0;
+    DemSystem dem(fcc, options);
+    const double dt_first = dem.time_step();
+    const EquilibriumCheck c = dem.run_to_equilibrium(400000);
+    ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force " << c.max_force;
+    const auto& stages = dem.stiffness_stages();
+    ASSERT_EQ(stages.size(), 3u);
+    EXPECT_NEAR(stages[0].level, level / 100.0, 1e-9 * level);
+    EXPECT_NEAR(stages[1].level, level / 10.0, 1e-9 * level);
+    EXPECT_EQ(stages[2].level, level);
+    EXPECT_GT(stages[1].time, options.phi_drift_window);  // a full drift window at the first stage
+    EXPECT_GT(stages[2].time, stages[1].time + options.continuation_ramp + options.phi_drift_window);
+    EXPECT_EQ(dem.contact_law().stiffness, law.stiffness);
+    EXPECT_EQ(dem.time_step(), time_step(options));
+    EXPECT_NEAR(dt_first / dem.time_step(), 10.0, 1e-9);  // dt ∝ κ^{-1/2} for both laws (time_step)
+    EXPECT_EQ(c.contacts, 6u * 108u);
+    const double h = fcc_overlap(law);
+    const double phi = std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
+    EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
+  }
+}
+
 TEST(DemSystem, ANonFiniteStateStopsTheRun) {
   // A NaN must not be summed silently into the controller's stress: the exact sums refuse it, whether it is in the
   // seed or appears during the run (here: put into a saved state, which is restored without recomputing forces).
