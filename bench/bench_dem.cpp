@@ -10,6 +10,7 @@
 /// Usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE]
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -135,7 +136,9 @@ int main(int argc, char** argv) {
   const auto builds0 = dem.neighbours().builds();
   comm.barrier();
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (long k = 0; k < steps; ++k) dem.step();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // rank 0's CPU time: less noisy on a shared machine
   comm.barrier();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto pairs = comm.sum(static_cast<std::int64_t>(dem.neighbours().pairs()));
@@ -151,10 +154,11 @@ int main(int argc, char** argv) {
                 stats_wall / (wall / static_cast<double>(steps)), stats.z_star(), stats.order.q6);
   if (comm.rank() == 0)
     std::printf("bench_dem N=%zu ranks=%d (%s) kappa=%g phi=%.4f steps=%ld wall=%.3f s  %.3e particle-steps/s  "
-                "(%.3e per rank)  list entries/grain %.1f  ghosts/grain %.2f  rebuilds %llu\n",
+                "(%.3e per rank)  cpu=%.3f s (rank 0: %.3e per CPU-second)  list entries/grain %.1f  ghosts/grain %.2f  "
+                "rebuilds %llu\n",
                 dem.grains(), comm.size(), partition->describe().c_str(), kappa, dem.packing_fraction(), steps, wall,
                 static_cast<double>(dem.grains()) * steps / wall, static_cast<double>(dem.grains()) * steps / wall / comm.size(),
-                static_cast<double>(pairs) / dem.grains(), static_cast<double>(ghosts) / dem.grains(),
+                cpu, static_cast<double>(dem.particles().owned) * steps / cpu, static_cast<double>(pairs) / dem.grains(), static_cast<double>(ghosts) / dem.grains(),
                 static_cast<unsigned long long>(dem.neighbours().builds() - builds0));
   return 0;
 }

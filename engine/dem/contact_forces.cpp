@@ -12,13 +12,12 @@ namespace {
 /// branch on the law; the arithmetic is symmetric in a and b, so the pair gives the same bits from either side.
 template <ContactModel Model, bool Tensile>
 [[gnu::always_inline]] inline bool pair(const DemParticles& p, const Vec3& L, const Vec3& rate, double E, double zeta, std::uint32_t a,
-                 std::uint32_t b, Vec3& fn, double* share, double* f_out = nullptr) {
+                 std::uint32_t b, const PairConstants& k_ab, Vec3& fn, double* share, double* f_out = nullptr) {
   const double lx = PeriodicCell::image(p.s[b][0] - p.s[a][0]) * L[0];
   const double ly = PeriodicCell::image(p.s[b][1] - p.s[a][1]) * L[1];
   const double lz = PeriodicCell::image(p.s[b][2] - p.s[a][2]) * L[2];
   const double dist2 = lx * lx + ly * ly + lz * lz;
-  const double ra = p.radius[a], rb = p.radius[b];
-  const double contact = ra + rb;
+  const double contact = k_ab.contact;
   if (dist2 >= contact * contact) {
     fn = {0.0, 0.0, 0.0};
     if (f_out) *f_out = 0.0;
@@ -34,9 +33,8 @@ template <ContactModel Model, bool Tensile>
   closing -= (ub[0] - ua[0] + rate[0] * lx) * nx;
   closing -= (ub[1] - ua[1] + rate[1] * ly) * ny;
   closing -= (ub[2] - ua[2] + rate[2] * lz) * nz;
-  const double ma = p.mass[a], mb = p.mass[b];
   double kn, cn;
-  const double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, ma * mb / (ma + mb), ra * rb / contact, kn, cn);
+  const double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, k_ab.root_mass, k_ab.radius, kn, cn);
   fn = {f * nx, f * ny, f * nz};
   if (f_out) *f_out = f;
   if (share) {
@@ -60,11 +58,12 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   const std::size_t n_pairs = list.pair_count();
   pair_force.resize(n_pairs);
   std::size_t touching = 0;
+  auto constants = [&](std::size_t q) { return PairConstants{list.pair_contact(q), list.pair_root_mass(q), list.pair_radius(q)}; };
   // Pass 1: each pair once. Pairs of owned a: a's share of the sums, rounded once per grain.
   for (std::size_t i = 0; i < p.owned; ++i) {
     double share[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (std::size_t q = list.pair_begin(i); q < list.pair_begin(i + 1); ++q)
-      touching += pair<Model, Tensile>(p, L, rate, E, zeta, i, list.pair_b(q), pair_force[q], share) *
+      touching += pair<Model, Tensile>(p, L, rate, E, zeta, i, list.pair_b(q), constants(q), pair_force[q], share) *
                   (1 + (list.pair_b(q) < p.owned));
     const double m = p.mass[i];
     const Vec3& u = p.u[i];
@@ -76,7 +75,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
     for (int c = 0; c < GrainSums::kSize; ++c) v[c] += to_fixed(terms[c]);
   }
   for (std::size_t q = list.pair_begin(p.owned); q < n_pairs; ++q)  // ghost a: a's owner counts the sums
-    touching += pair<Model, Tensile>(p, L, rate, E, zeta, list.pair_a(q), list.pair_b(q), pair_force[q], nullptr);
+    touching += pair<Model, Tensile>(p, L, rate, E, zeta, list.pair_a(q), list.pair_b(q), constants(q), pair_force[q], nullptr);
   sums.contacts = touching;
   // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
   // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid
@@ -100,12 +99,13 @@ double pair_force(const DemParticles& p, const PeriodicCell& cell, const Contact
   Vec3 fn;
   double f = 0.0;
   const double E = law.stiffness, zeta = law.damping_ratio;
+  const PairConstants c = pair_constants(p, i, j);
   if (law.model == ContactModel::linear) {
-    if (law.tensile_viscous) pair<ContactModel::linear, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
-    else pair<ContactModel::linear, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
+    if (law.tensile_viscous) pair<ContactModel::linear, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
+    else pair<ContactModel::linear, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
   } else {
-    if (law.tensile_viscous) pair<ContactModel::hertz, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
-    else pair<ContactModel::hertz, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, fn, nullptr, &f);
+    if (law.tensile_viscous) pair<ContactModel::hertz, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
+    else pair<ContactModel::hertz, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
   }
   return f;
 }

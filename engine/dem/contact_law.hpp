@@ -24,11 +24,12 @@ struct ContactLaw {
   double damping_ratio = 1.0;  ///< ζ, fraction of the critical damping of the pair
   bool tensile_viscous = true; ///< let the viscous term pull while overlapping (restitution 0 at ζ = 1)
 
-  /// Normal force (positive = repulsive) for overlap h > 0 closing at rate hdot (> 0 when approaching); `k`
-  /// receives the tangent stiffness df/dh and `c` the viscous coefficient. Specialised on the model and the clip:
-  /// the DEM force kernel calls it in its inner loop with no branch on the law.
+  /// Normal force (positive = repulsive) for overlap h > 0 closing at rate hdot (> 0 when approaching) of a pair of
+  /// reduced mass m_eff = root_m² and radius r_eff; `k` receives the tangent stiffness df/dh and `c` the viscous
+  /// coefficient. Specialised on the model and the clip: the DEM force kernel calls it in its inner loop with no
+  /// branch on the law (and, for the linear law, √k the same for every pair).
   template <ContactModel Model, bool Tensile>
-  static double force_of(double stiffness, double damping_ratio, double h, double hdot, double m_eff, double r_eff,
+  static double force_of(double stiffness, double damping_ratio, double h, double hdot, double root_m, double r_eff,
                          double& k, double& c) {
     double elastic;
     if constexpr (Model == ContactModel::linear) {
@@ -39,7 +40,7 @@ struct ContactLaw {
       elastic = (2.0 / 3.0) * stiffness * root * h;
       k = stiffness * root;
     }
-    c = damping_ratio * 2.0 * std::sqrt(m_eff * k);
+    c = damping_ratio * 2.0 * std::sqrt(k) * root_m;
     const double f = elastic + c * hdot;
     if constexpr (Tensile) return f;
     return f > 0.0 ? f : 0.0;
@@ -48,11 +49,12 @@ struct ContactLaw {
   /// The same, dispatched on this law's model and clip.
   double force(double h, double hdot, double m_eff, double r_eff) const {
     double k, c;
+    const double root_m = std::sqrt(m_eff);
     if (model == ContactModel::linear)
-      return tensile_viscous ? force_of<ContactModel::linear, true>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c)
-                             : force_of<ContactModel::linear, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c);
-    return tensile_viscous ? force_of<ContactModel::hertz, true>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c)
-                           : force_of<ContactModel::hertz, false>(stiffness, damping_ratio, h, hdot, m_eff, r_eff, k, c);
+      return tensile_viscous ? force_of<ContactModel::linear, true>(stiffness, damping_ratio, h, hdot, root_m, r_eff, k, c)
+                             : force_of<ContactModel::linear, false>(stiffness, damping_ratio, h, hdot, root_m, r_eff, k, c);
+    return tensile_viscous ? force_of<ContactModel::hertz, true>(stiffness, damping_ratio, h, hdot, root_m, r_eff, k, c)
+                           : force_of<ContactModel::hertz, false>(stiffness, damping_ratio, h, hdot, root_m, r_eff, k, c);
   }
 
   /// The stiffness level κ of PROTOCOL.md §3 (h/d ~ 1/κ at P = 1): k_n for the linear law, Ẽ^{2/3} for Hertz.

@@ -5,6 +5,7 @@
 /// motion of the deforming cell), in real units.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,6 +57,19 @@ struct DemParticles {
  private:
   void resize(std::size_t n);
 };
+
+/// What a contact law needs of a pair besides its overlap and closing rate; one formula, symmetric in a and b, so
+/// every rank and every caller gets the same bits.
+struct PairConstants {
+  double contact;    ///< r_a + r_b
+  double root_mass;  ///< √m_eff, m_eff = m_a m_b / (m_a + m_b) (the critical damping is 2 √(m_eff k))
+  double radius;     ///< r_eff = r_a r_b / (r_a + r_b)
+};
+inline PairConstants pair_constants(const DemParticles& p, std::size_t a, std::size_t b) {
+  const double ra = p.radius[a], rb = p.radius[b], ma = p.mass[a], mb = p.mass[b];
+  const double contact = ra + rb;
+  return {contact, std::sqrt(ma * mb / (ma + mb)), ra * rb / contact};
+}
 
 /// The owned grains with a non-finite position, velocity or force (gid, species, radius, s, u, force; one line each,
 /// at most `limit`), for the diagnostic of a run that blew up; empty when every value is finite.

@@ -119,6 +119,12 @@ void NeighbourList::make_pairs(const DemParticles& p) {
   pair_a_.insert(pair_a_.end(), ghost_a.begin(), ghost_a.end());
   pair_b_.insert(pair_b_.end(), ghost_b.begin(), ghost_b.end());
   if (pair_a_.size() >= kSideB) throw std::length_error("neighbour list: more than 2^31 pairs on one rank");
+  const std::size_t n = pair_a_.size();
+  pair_contact_.resize(n), pair_root_mass_.resize(n), pair_radius_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const PairConstants c = pair_constants(p, pair_a_[q], pair_b_[q]);
+    pair_contact_[q] = c.contact, pair_root_mass_[q] = c.root_mass, pair_radius_[q] = c.radius;
+  }
 }
 
 bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const {

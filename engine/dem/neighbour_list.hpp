@@ -43,6 +43,11 @@ class NeighbourList {
   std::size_t pair_count() const { return pair_a_.size(); }
   std::uint32_t pair_a(std::size_t q) const { return pair_a_[q]; }
   std::uint32_t pair_b(std::size_t q) const { return pair_b_[q]; }
+  /// Constants of pair q, set at the build (the kernel reads them in slot order instead of gathering both grains'
+  /// radii and masses and dividing): r_a + r_b, √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b).
+  double pair_contact(std::size_t q) const { return pair_contact_[q]; }
+  double pair_root_mass(std::size_t q) const { return pair_root_mass_[q]; }
+  double pair_radius(std::size_t q) const { return pair_radius_[q]; }
   std::size_t pairs() const { return partner_.size(); }  ///< full-list entries
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
@@ -54,6 +59,7 @@ class NeighbourList {
   std::vector<std::uint32_t> partner_;
   std::vector<std::uint32_t> entry_pair_, pair_a_, pair_b_;
   std::vector<std::size_t> pair_offset_;
+  std::vector<double> pair_contact_, pair_root_mass_, pair_radius_;
   std::vector<Vec3> s_at_build_;
   Vec3 length_at_build_{0, 0, 0};
   double max_radius_ = 0.0;
