@@ -88,7 +88,7 @@ void report_blow_up(const fs::path& dir, const decomposition::Communicator& comm
                "checkpoints are kept\n", comm.rank(), what, static_cast<unsigned long long>(dem.steps()), path.c_str());
 }
 
-/// ", from 1000 by 10x" when the compaction starts softer than the job's κ (DemOptions::continuation_start).
+/// " (continuation from 1000 by 10x)" when the compaction starts softer than the job's κ (DemOptions::continuation_start).
 std::string continuation_text(const engine::dem::DemSystem& dem, const engine::dem::DemOptions& options) {
   if (dem.stiffness_stages().front().level == options.law.level()) return "";
   char text[96];

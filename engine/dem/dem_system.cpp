@@ -84,9 +84,9 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
   const double first = options_.continuation_start;
   if (first > 0.0 && !(options_.continuation_factor > 1.0))
     throw std::invalid_argument("DEM stage: the stiffness continuation needs a factor above 1");
-  if (first > final_level_)
+  if (first > final_level_ * (1.0 + 1e-9))  // the margin: a Hertz level is Ẽ^{2/3}, rounded
     throw std::invalid_argument("DEM stage: the stiffness continuation starts above the contact law's stiffness level");
-  stages_ = {{first > 0.0 ? first : final_level_, 0.0, 0}};
+  stages_ = {{first > 0.0 ? std::min(first, final_level_) : final_level_, 0.0, 0}};
   options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
   set_up();
   compute_forces();
