@@ -139,7 +139,8 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       const std::uint64_t total = io::state_file_rows(path);
       const auto block = decomposition::GidBlock::of(comm, total);
       const io::StateFile f = io::read_state_rows(path, block.first, block.count);
-      if (one(f, "format") != kFormat) throw std::runtime_error("written by another checkpoint format");
+      const std::int64_t format = one(f, "format");
+      if (format != kFormat && format != 3) throw std::runtime_error("written by another checkpoint format");
       if (one(f, "checksum_globals") != globals_checksum(f)) throw std::runtime_error("checksum mismatch (restart data)");
       if (one(f, "sample") != static_cast<std::int64_t>(sample)) throw std::runtime_error("made for another sample");
       if (restart_identity(io::parse_job(f.job_text, path)) != identity)
@@ -150,10 +151,12 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       for (int a = 0; a < 3; ++a) s.cell.length[a] = length[a], s.cell.strain_rate[a] = rate[a];
       s.time = values(f, "time", 1)[0];
       s.settled_since = values(f, "settled_since", 1)[0];
-      const auto& stages = values(f, "stiffness_stages", 0);
-      if (stages.empty() || stages.size() % 3 != 0) throw std::runtime_error("/checkpoint/stiffness_stages has the wrong length");
-      for (std::size_t k = 0; k < stages.size(); k += 3)
-        s.stages.push_back({stages[k], stages[k + 1], static_cast<std::uint64_t>(stages[k + 2])});
+      if (format >= 4) {  // format 3 had no continuation: one stage at the job's κ, which the system assumes
+        const auto& stages = values(f, "stiffness_stages", 0);
+        if (stages.empty() || stages.size() % 3 != 0) throw std::runtime_error("/checkpoint/stiffness_stages has the wrong length");
+        for (std::size_t k = 0; k < stages.size(); k += 3)
+          s.stages.push_back({stages[k], stages[k + 1], static_cast<std::uint64_t>(stages[k + 2])});
+      }
       s.steps = static_cast<std::uint64_t>(one(f, "steps"));
       s.cell_fixed = one(f, "cell_fixed") != 0;
       const auto& history = values(f, "phi_history", 0);

@@ -107,6 +107,11 @@ check "a checkpoint of a different job is not used: the sample starts again" \
   "grep -q 'made by a different job' '$work/g2.log' && ! grep -q 'continuing from' '$work/g2.log' && grep -q 'LS growth' '$work/g2.log'"
 check "the rejected checkpoints are set aside, and the new run's own are not deleted because of them" \
   "[ \$(ls '$work/g/sample-0000/' | grep -c '\.rejected\$') -ge 2 ] && grep -q 'checkpoint  at' '$work/g2.log' && ! grep -q ' 0.00 MB' '$work/g2.log'"
+old="$(dirname "$0")/../data/checkpoint_format3"  # a checkpoint of the format before the stiffness continuation
+mkdir -p "$work/f3/sample-0000" && cp "$old/checkpoint-000000009004.h5" "$work/f3/sample-0000/"
+"$phistar" run "$old/job.toml" -o "$work/f3" > "$work/f3.log" 2>&1; rc=$?
+check "a format-3 checkpoint (no stiffness stages) is continued to the end" \
+  "[ $rc -eq 0 ] && grep -q 'continuing from checkpoint-000000009004.h5' '$work/f3.log' && grep -q '\"equilibrated\": true' '$work/f3/sample-0000/result.json'"
 "$phistar" run "$work/job.toml" -o "$work/nothing-here" --resume 2> "$work/r.err"; rc=$?
 check "--resume with nothing to continue exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'holds no earlier run' '$work/r.err'"
 exit $fail
