@@ -73,10 +73,11 @@ struct DemOptions {
   double settle_drift = 2e-5;
   /// Stiffness continuation: the compaction starts at stiffness level κ = continuation_start (0: at the law's own)
   /// and, each time every criterion holds, multiplies κ by continuation_factor (the last stage at the law's κ), so
-  /// the final state is an equilibrium at the law's stiffness. Why: the approach to jamming is a creep set by
-  /// τ = √(m/(P d)), not by the contacts, while the step count per τ grows as √κ; the creep is done where steps
-  /// are cheap, then each stiffer stage only relaxes an already jammed network. Each stage has its own time step
-  /// (time_step_fraction of its contact duration) and a fresh Φ-drift window.
+  /// the final state is an equilibrium at the law's stiffness. Each stage has its own time step (time_step_fraction
+  /// of its contact duration) and a fresh Φ-drift window. The idea: the creep towards jamming runs in τ while steps
+  /// per τ grow as √κ, so creep where steps are cheap. Measured per sample (bench/RESULTS.md, 2026-12-13): κ 1e4 →
+  /// 1e5 saves 1.4× steps for Φ* +2e−4 (the stiff stage creeps again once its contacts unload); 1e3 → 1e4 gives
+  /// Φ* +5.3e−4 (a soft first stage packs denser). Hence off by default.
   double continuation_start = 0.0;
   double continuation_factor = 10.0;
   /// τ over which κ rises geometrically from one stage to the next (dt following it). A jump by 10 at once unloads
