@@ -12,8 +12,16 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # No -ffast-math: the event-driven stage and the bitwise-reproducibility contract need IEEE semantics.
-# -fno-math-errno lets sqrt inline as one instruction; it changes no result.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG -fno-math-errno")
+# -fno-math-errno lets sqrt inline as one instruction; -ffp-contract=off forbids fused multiply-adds, so the
+# instruction set chosen below changes no result (SIMD lanes round like scalar code).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG -fno-math-errno -ffp-contract=off")
+# The force kernel is written for SIMD (engine/dem/contact_forces.cpp); build for the machine that runs it, as
+# cluster codes do. Set PHISTAR_ARCH to a -march value (x86-64-v3, ...) for another target, or to "" for the
+# compiler's default.
+set(PHISTAR_ARCH "native" CACHE STRING "value of -march for every target (empty: the compiler's default)")
+if(PHISTAR_ARCH)
+  add_compile_options(-march=${PHISTAR_ARCH})
+endif()
 
 option(PHISTAR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PHISTAR_BUILD_BENCH "Build the benchmarks in bench/" ON)

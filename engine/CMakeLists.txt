@@ -9,6 +9,7 @@ add_library(phistar_engine
   ls/diagnostics.cpp
   dem/dem_particles.cpp
   dem/neighbour_list.cpp
+  dem/spatial_order.cpp
   dem/contact_forces.cpp
   dem/contact_network.cpp
   dem/statistics.cpp

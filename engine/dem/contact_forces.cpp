@@ -58,6 +58,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   const std::size_t n_pairs = list.pair_count();
   pair_force.resize(n_pairs);
   std::size_t touching = 0;
+  FixedRowSums<GrainSums::kSize> rows;
   auto constants = [&](std::size_t q) { return PairConstants{list.pair_contact(q), list.pair_root_mass(q), list.pair_radius(q)}; };
   // Pass 1: each pair once. Pairs of owned a: a's share of the sums, rounded once per grain.
   for (std::size_t i = 0; i < p.owned; ++i) {
@@ -72,8 +73,9 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
                                             m * u[0] * u[0], m * u[1] * u[1], m * u[2] * u[2],
                                             m * u[0] * u[1], m * u[0] * u[2], m * u[1] * u[2],
                                             share[9], share[10], share[11]};
-    for (int c = 0; c < GrainSums::kSize; ++c) v[c] += to_fixed(terms[c]);
+    rows.add(terms);
   }
+  for (std::size_t c = 0; c < GrainSums::kSize; ++c) v[c] = rows.total(c);
   for (std::size_t q = list.pair_begin(p.owned); q < n_pairs; ++q)  // ghost a: a's owner counts the sums
     touching += pair<Model, Tensile>(p, L, rate, E, zeta, list.pair_a(q), list.pair_b(q), constants(q), pair_force[q], nullptr);
   sums.contacts = touching;

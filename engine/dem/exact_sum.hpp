@@ -35,4 +35,34 @@ inline FixedPoint to_fixed(double x) {
 
 inline double from_fixed(FixedPoint v) { return static_cast<double>(v) / kFixedScale; }
 
+/// K running sums of to_fixed(term), the same integers as adding each to_fixed into a FixedPoint, but kept in
+/// three 64-bit words per sum (integer part; high and low halves of the fraction) so that adding a row of K terms
+/// is a handful of vector instructions instead of K scalar 128-bit conversions and additions. Exact while each
+/// row's count stays below 2³² per accumulator (one rank's grains in one step) and the sums are in range.
+template <std::size_t K>
+struct FixedRowSums {
+  std::uint64_t high[K] = {}, mid[K] = {}, low[K] = {};  // unsigned: wrapping adds, exact modulo 2^64
+
+  void add(const double* terms) {
+    bool finite = true;
+    for (std::size_t c = 0; c < K; ++c) finite &= std::abs(terms[c]) < kFixedLimit;
+    if (!finite) [[unlikely]]
+      for (std::size_t c = 0; c < K; ++c)
+        if (!(std::abs(terms[c]) < kFixedLimit)) fixed_point_overflow(terms[c]);
+    for (std::size_t c = 0; c < K; ++c) {
+      const auto h = static_cast<std::int64_t>(terms[c]);
+      const auto l = static_cast<std::int64_t>((terms[c] - static_cast<double>(h)) * kFractionScale);
+      high[c] += static_cast<std::uint64_t>(h);
+      mid[c] += static_cast<std::uint64_t>(l >> 32);  // l = 2³² (l >> 32) + (l & (2³² − 1)) exactly
+      low[c] += static_cast<std::uint64_t>(l & 0xffffffff);
+    }
+  }
+  /// Sum c as the FixedPoint that adding to_fixed of each term would give: 2⁶⁴ Σh + 2 (2³² Σmid + Σlow).
+  FixedPoint total(std::size_t c) const {
+    const auto h = static_cast<FixedPoint>(static_cast<std::int64_t>(high[c]));
+    const auto m = static_cast<FixedPoint>(static_cast<std::int64_t>(mid[c]));
+    return h * (static_cast<FixedPoint>(1) << 64) + 2 * (m * (static_cast<FixedPoint>(1) << 32) + static_cast<FixedPoint>(low[c]));
+  }
+};
+
 }  // namespace phistar::engine::dem
