@@ -8,6 +8,7 @@ add_library(phistar_engine
   ls/seeding.cpp
   ls/diagnostics.cpp
   dem/dem_particles.cpp
+  dem/exact_sum.cpp
   dem/neighbour_list.cpp
   dem/spatial_order.cpp
   dem/contact_forces.cpp
@@ -18,4 +19,6 @@ add_library(phistar_engine
   dem/dem_system.cpp)
 target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)
-target_compile_options(phistar_engine PRIVATE -Wall -Wextra -Wpedantic)
+# -fopenmp-simd: the `omp simd` loops of the DEM kernels (no OpenMP runtime). -fno-trapping-math: lets the
+# vectoriser convert and select in lanes that a branch would skip; no value changes (no FP traps are used).
+target_compile_options(phistar_engine PRIVATE -Wall -Wextra -Wpedantic -fopenmp-simd -fno-trapping-math)

@@ -3,124 +3,200 @@
 
 #include <algorithm>
 #include <cmath>
+#include <experimental/simd>
 
 namespace phistar::engine::dem {
 
 namespace {
-/// Force of pair q (a, b) as f·n with n from a to b (0 and false when apart), its magnitude in `f_out` if
-/// given, and a's terms of the global sums added to `share` if given. Specialised on the contact model and the tensile clip so that the inner loop has no
-/// branch on the law; the arithmetic is symmetric in a and b, so the pair gives the same bits from either side.
+namespace stdx = std::experimental;
+using Four = stdx::fixed_size_simd<double, 4>;
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the kernels read Vec3 arrays as flat arrays of doubles");
+
+// The pair arithmetic is plain scalar code, vectorised across pairs by `omp simd` loops: every lane rounds
+// exactly like the scalar code (IEEE operations, no contraction), so the forces of the dynamics and the ones
+// reported by pair_force() are the same bits. Branches are selects, so apart pairs are computed and discarded.
+[[gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }
+
+/// Minimum image of a reduced difference (PeriodicCell::image).
+[[gnu::always_inline]] inline double image(double d) { return select(d > 0.5, d - 1.0, select(d < -0.5, d + 1.0, d)); }
+
+struct PairInput {
+  double sa[3], sb[3], ua[3], ub[3];  // reduced positions and peculiar velocities of a and b
+  double contact, root_mass, radius;  // PairConstants
+};
+
+/// Force f·n on b (n from a to b; −f·n on a), the magnitude f and the pair's 12 terms of the global sums (stress,
+/// affine stiffness, affine viscosity: GrainSums), all +0 when the pair is apart.
+struct PairResult {
+  double fn[3], f, share[12];
+  double touching;  // 1 or 0
+};
+
+/// A pair's force f·n, padded to four doubles so that a grain's sum over its pairs is one vector add per pair.
+struct alignas(32) Force4 {
+  double v[4];
+  double* data() { return v; }
+  const double* data() const { return v; }
+};
+
 template <ContactModel Model, bool Tensile>
-[[gnu::always_inline]] inline bool pair(const DemParticles& p, const Vec3& L, const Vec3& rate, double E, double zeta, std::uint32_t a,
-                 std::uint32_t b, const PairConstants& k_ab, Vec3& fn, double* share, double* f_out = nullptr) {
-  const double lx = PeriodicCell::image(p.s[b][0] - p.s[a][0]) * L[0];
-  const double ly = PeriodicCell::image(p.s[b][1] - p.s[a][1]) * L[1];
-  const double lz = PeriodicCell::image(p.s[b][2] - p.s[a][2]) * L[2];
+[[gnu::always_inline]] inline void pair_kernel(const PairInput& in, const Vec3& L, const Vec3& rate, double E,
+                                               double zeta, PairResult& out) {
+  const double lx = image(in.sb[0] - in.sa[0]) * L[0];
+  const double ly = image(in.sb[1] - in.sa[1]) * L[1];
+  const double lz = image(in.sb[2] - in.sa[2]) * L[2];
   const double dist2 = lx * lx + ly * ly + lz * lz;
-  const double contact = k_ab.contact;
-  if (dist2 >= contact * contact) {
-    fn = {0.0, 0.0, 0.0};
-    if (f_out) *f_out = 0.0;
-    return false;
-  }
+  const auto touching = dist2 < in.contact * in.contact;
   const double dist = std::sqrt(dist2);
-  const double h = contact - dist;
+  const double h = in.contact - dist;
   const double inv = 1.0 / dist;
   const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
-  const Vec3& ua = p.u[a];
-  const Vec3& ub = p.u[b];
   double closing = 0.0;  // −(v_b − v_a)·n with v = u + ε̇ ∘ r
-  closing -= (ub[0] - ua[0] + rate[0] * lx) * nx;
-  closing -= (ub[1] - ua[1] + rate[1] * ly) * ny;
-  closing -= (ub[2] - ua[2] + rate[2] * lz) * nz;
-  double kn, cn;
-  const double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, k_ab.root_mass, k_ab.radius, kn, cn);
-  fn = {f * nx, f * ny, f * nz};
-  if (f_out) *f_out = f;
-  if (share) {
-    const double fl = f * dist;
-    share[0] += fl * nx * nx, share[1] += fl * ny * ny, share[2] += fl * nz * nz;
-    share[3] += fl * nx * ny, share[4] += fl * nx * nz, share[5] += fl * ny * nz;
-    const double ax = lx * lx * nx * nx, ay = ly * ly * ny * ny, az = lz * lz * nz * nz;  // (l_a n_a)²
-    share[6] += kn * ax, share[7] += kn * ay, share[8] += kn * az;
-    share[9] += cn * ax, share[10] += cn * ay, share[11] += cn * az;
+  closing -= (in.ub[0] - in.ua[0] + rate[0] * lx) * nx;
+  closing -= (in.ub[1] - in.ua[1] + rate[1] * ly) * ny;
+  closing -= (in.ub[2] - in.ua[2] + rate[2] * lz) * nz;
+  double kn, cn;  // (Hertz: NaN for apart pairs, h < 0; discarded below)
+  double f = ContactLaw::force_of<Model, Tensile>(E, zeta, h, closing, in.root_mass, in.radius, kn, cn);
+  const double zero = 0.0;
+  f = select(touching, f, zero);
+  out.f = f;
+  out.touching = select(touching, 1.0, zero);
+  out.fn[0] = select(touching, f * nx, zero), out.fn[1] = select(touching, f * ny, zero);
+  out.fn[2] = select(touching, f * nz, zero);
+  const double fl = f * dist;
+  out.share[0] = select(touching, fl * nx * nx, zero), out.share[1] = select(touching, fl * ny * ny, zero);
+  out.share[2] = select(touching, fl * nz * nz, zero), out.share[3] = select(touching, fl * nx * ny, zero);
+  out.share[4] = select(touching, fl * nx * nz, zero), out.share[5] = select(touching, fl * ny * nz, zero);
+  const double ax = lx * lx * nx * nx, ay = ly * ly * ny * ny, az = lz * lz * nz * nz;  // (l_a n_a)²
+  out.share[6] = select(touching, kn * ax, zero), out.share[7] = select(touching, kn * ay, zero);
+  out.share[8] = select(touching, kn * az, zero);
+  out.share[9] = select(touching, cn * ax, zero), out.share[10] = select(touching, cn * ay, zero);
+  out.share[11] = select(touching, cn * az, zero);
+}
+
+/// Pair results of slots [q0, q1), vectorised across pairs: fn into pair_force (x, y, z, 0) and, with Shares,
+/// the 12 terms of each pair into terms[c · stride + q − q0]. Returns the number of touching pairs, counted once
+/// per owned member.
+template <ContactModel Model, bool Tensile, bool Shares>
+std::size_t pair_rows(const DemParticles& p, const NeighbourList& list, const Vec3& L, const Vec3& rate, double E,
+                      double zeta, std::size_t q0, std::size_t q1, std::vector<Force4>& pair_force, double* terms,
+                      std::size_t stride) {
+  const std::uint32_t* A = list.pair_a_data();
+  const std::uint32_t* B = list.pair_b_data();
+  const double* contact = list.pair_contact_data();
+  const double* root_mass = list.pair_root_mass_data();
+  const double* radius = list.pair_radius_data();
+  const double* s = p.s.data()->data();
+  const double* u = p.u.data()->data();
+  double* out_f = pair_force.data()->data();
+  const auto owned = static_cast<std::uint32_t>(p.owned);
+  std::size_t touching = 0;
+#pragma omp simd reduction(+ : touching)
+  for (std::size_t q = q0; q < q1; ++q) {
+    const std::size_t a = 3 * std::size_t{A[q]}, b = 3 * std::size_t{B[q]};
+    const PairInput in{{s[a], s[a + 1], s[a + 2]}, {s[b], s[b + 1], s[b + 2]}, {u[a], u[a + 1], u[a + 2]},
+                       {u[b], u[b + 1], u[b + 2]}, contact[q], root_mass[q], radius[q]};
+    PairResult r;
+    pair_kernel<Model, Tensile>(in, L, rate, E, zeta, r);
+    touching += static_cast<std::size_t>(r.touching) * ((A[q] < owned) + (B[q] < owned));
+    out_f[4 * q] = r.fn[0], out_f[4 * q + 1] = r.fn[1], out_f[4 * q + 2] = r.fn[2], out_f[4 * q + 3] = 0.0;
+    if constexpr (Shares) {
+      double* t = terms + (q - q0);  // written out: a loop here would stop the vectoriser
+      t[0] = r.share[0], t[stride] = r.share[1], t[2 * stride] = r.share[2], t[3 * stride] = r.share[3];
+      t[4 * stride] = r.share[4], t[5 * stride] = r.share[5], t[6 * stride] = r.share[6];
+      t[7 * stride] = r.share[7], t[8 * stride] = r.share[8], t[9 * stride] = r.share[9];
+      t[10 * stride] = r.share[10], t[11 * stride] = r.share[11];
+    }
   }
-  return true;
+  return touching;
 }
 
 template <ContactModel Model, bool Tensile>
 GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
-                 std::vector<Vec3>& pair_force) {
+                 std::vector<Force4>& pair_force, std::vector<double>& terms) {
   GrainSums sums;
-  auto& v = sums.v;
   const Vec3 L = cell.length, rate = cell.strain_rate;
   const double E = law.stiffness, zeta = law.damping_ratio;
   const std::size_t n_pairs = list.pair_count();
   pair_force.resize(n_pairs);
   std::size_t touching = 0;
-  FixedRowSums<GrainSums::kSize> rows;
-  auto constants = [&](std::size_t q) { return PairConstants{list.pair_contact(q), list.pair_root_mass(q), list.pair_radius(q)}; };
-  // Pass 1: each pair once. Pairs of owned a: a's share of the sums, rounded once per grain.
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    double share[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    for (std::size_t q = list.pair_begin(i); q < list.pair_begin(i + 1); ++q)
-      touching += pair<Model, Tensile>(p, L, rate, E, zeta, i, list.pair_b(q), constants(q), pair_force[q], share) *
-                  (1 + (list.pair_b(q) < p.owned));
-    const double m = p.mass[i];
-    const Vec3& u = p.u[i];
-    const double terms[GrainSums::kSize] = {share[0], share[1], share[2], share[3], share[4], share[5],
-                                            share[6], share[7], share[8],
-                                            m * u[0] * u[0], m * u[1] * u[1], m * u[2] * u[2],
-                                            m * u[0] * u[1], m * u[0] * u[2], m * u[1] * u[2],
-                                            share[9], share[10], share[11]};
-    rows.add(terms);
+  // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
+  // sums, each rounded to fixed point (exact_sum.hpp) and added as integers, so the totals do not depend on the
+  // order or on which rank holds the pair; apart pairs add 0.
+  constexpr std::size_t kBlock = 512;
+  static constexpr int kColumn[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17};  // shares → GrainSums slots
+  FixedWords words[GrainSums::kSize];
+  if (terms.size() < 12 * kBlock) terms.resize(12 * kBlock);
+  const std::size_t owned_pairs = list.pair_begin(p.owned);
+  for (std::size_t q0 = 0; q0 < owned_pairs; q0 += kBlock) {
+    const std::size_t q1 = std::min(owned_pairs, q0 + kBlock);
+    touching += pair_rows<Model, Tensile, true>(p, list, L, rate, E, zeta, q0, q1, pair_force, terms.data(), kBlock);
+    for (int c = 0; c < 12; ++c) add_fixed(terms.data() + c * kBlock, q1 - q0, words[kColumn[c]]);
   }
-  for (std::size_t c = 0; c < GrainSums::kSize; ++c) v[c] = rows.total(c);
-  for (std::size_t q = list.pair_begin(p.owned); q < n_pairs; ++q)  // ghost a: a's owner counts the sums
-    touching += pair<Model, Tensile>(p, L, rate, E, zeta, list.pair_a(q), list.pair_b(q), constants(q), pair_force[q], nullptr);
+  // Kinetic stress Σ m u ⊗ u, each grain's term rounded once.
+  for (std::size_t i0 = 0; i0 < p.owned; i0 += kBlock) {
+    const std::size_t n = std::min(p.owned - i0, kBlock);
+    double* k = terms.data();
+    for (std::size_t j = 0; j < n; ++j) {
+      const double m = p.mass[i0 + j];
+      const Vec3& u = p.u[i0 + j];
+      k[j] = m * u[0] * u[0], k[kBlock + j] = m * u[1] * u[1], k[2 * kBlock + j] = m * u[2] * u[2];
+      k[3 * kBlock + j] = m * u[0] * u[1], k[4 * kBlock + j] = m * u[0] * u[2], k[5 * kBlock + j] = m * u[1] * u[2];
+    }
+    for (int c = 0; c < 6; ++c) add_fixed(k + c * kBlock, n, words[GrainSums::kKinetic + c]);
+  }
+  for (std::size_t c = 0; c < GrainSums::kSize; ++c) sums.v[c] = words[c].total();
+  // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
+  touching += pair_rows<Model, Tensile, false>(p, list, L, rate, E, zeta, list.pair_begin(p.owned), n_pairs,
+                                               pair_force, nullptr, 0);
   sums.contacts = touching;
   // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
   // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid
   // order, whatever the list holds beyond them. No branch: the side is a factor ±1, an exact multiplication.
   for (std::size_t i = 0; i < p.owned; ++i) {
-    double fx = 0.0, fy = 0.0, fz = 0.0;
+    Four total = 0.0;
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t e = list.entry_pair(k);
-      const Vec3& f = pair_force[e & ~NeighbourList::kSideB];
       const double side = (e & NeighbourList::kSideB) ? 1.0 : -1.0;
-      fx += side * f[0], fy += side * f[1], fz += side * f[2];
+      total += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::vector_aligned);
     }
-    p.force[i] = {fx, fy, fz};
+    p.force[i] = {total[0], total[1], total[2]};
   }
   return sums;
+}
+
+template <ContactModel Model, bool Tensile>
+double scalar_pair(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::uint32_t a,
+                   std::uint32_t b) {
+  const PairConstants c = pair_constants(p, a, b);
+  PairInput in;
+  for (int k = 0; k < 3; ++k) in.sa[k] = p.s[a][k], in.sb[k] = p.s[b][k], in.ua[k] = p.u[a][k], in.ub[k] = p.u[b][k];
+  in.contact = c.contact, in.root_mass = c.root_mass, in.radius = c.radius;
+  PairResult out;
+  pair_kernel<Model, Tensile>(in, cell.length, cell.strain_rate, law.stiffness, law.damping_ratio, out);
+  return out.f;
 }
 }  // namespace
 
 double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::uint32_t i,
                   std::uint32_t j) {
-  Vec3 fn;
-  double f = 0.0;
-  const double E = law.stiffness, zeta = law.damping_ratio;
-  const PairConstants c = pair_constants(p, i, j);
-  if (law.model == ContactModel::linear) {
-    if (law.tensile_viscous) pair<ContactModel::linear, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
-    else pair<ContactModel::linear, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
-  } else {
-    if (law.tensile_viscous) pair<ContactModel::hertz, true>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
-    else pair<ContactModel::hertz, false>(p, cell.length, cell.strain_rate, E, zeta, i, j, c, fn, nullptr, &f);
-  }
-  return f;
+  if (law.model == ContactModel::linear)
+    return law.tensile_viscous ? scalar_pair<ContactModel::linear, true>(p, cell, law, i, j)
+                               : scalar_pair<ContactModel::linear, false>(p, cell, law, i, j);
+  return law.tensile_viscous ? scalar_pair<ContactModel::hertz, true>(p, cell, law, i, j)
+                             : scalar_pair<ContactModel::hertz, false>(p, cell, law, i, j);
 }
 
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                  const ContactLaw& law) {
   // Per-pair scratch, kept between calls (one thread per rank).
-  static thread_local std::vector<Vec3> pair_force;
+  static thread_local std::vector<Force4> pair_force;
+  static thread_local std::vector<double> terms;
   if (law.model == ContactModel::linear)
-    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, pair_force)
-                               : forces<ContactModel::linear, false>(p, cell, list, law, pair_force);
-  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, pair_force)
-                             : forces<ContactModel::hertz, false>(p, cell, list, law, pair_force);
+    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, pair_force, terms)
+                               : forces<ContactModel::linear, false>(p, cell, list, law, pair_force, terms);
+  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, pair_force, terms)
+                             : forces<ContactModel::hertz, false>(p, cell, list, law, pair_force, terms);
 }
 
 namespace {

@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 /// Contact forces and the contact part of the stress tensor, for the owned grains of a DemParticles set.
 /// Each pair's force is computed once (NeighbourList pair slots; the arithmetic is symmetric, so either side
-/// would give the same bits); then each owned grain sums its touching pairs over its full list, in partner-gid
-/// order, so its force is a fixed sequence of floating-point additions whatever the decomposition. The stress
-/// σ = (1/V) Σ_c f_c n_c ⊗ l_c (compression positive) and the affine stiffness are summed per pair into the share
-/// of its lower-gid grain a; each owned grain's share is rounded to fixed point (exact_sum.hpp) before it is
-/// added, so that the totals — which drive the pressure controller — are the same bits for any split of the
-/// grains over ranks.
+/// would give the same bits), by a loop vectorised across pairs (`omp simd`; lanes round like scalar code); then
+/// each owned grain sums its touching pairs over its full list, in partner-gid order, so its force is a fixed
+/// sequence of floating-point additions whatever the decomposition. The stress σ = (1/V) Σ_c f_c n_c ⊗ l_c
+/// (compression positive), the affine stiffness and the affine viscosity are summed over the pairs of owned
+/// lower-gid grains a, each pair's term rounded to fixed point (exact_sum.hpp) and added as an integer, so that
+/// the totals — which drive the pressure controller — are the same bits for any split of the grains over ranks.
 /// The relative velocity of a pair includes the affine part ε̇ ∘ l of the deforming cell.
-/// Cost: ~60 flops and two square roots per touching pair (once per pair), then 3 adds per full-list entry.
+/// Cost: ~70 flops and two square roots per listed pair (touching or not: branches are selects), 12 fixed-point
+/// conversions per pair of an owned a, then one 4-wide add per full-list entry.
 #pragma once
 
 #include <Eigen/Dense>
@@ -22,7 +23,8 @@
 
 namespace phistar::engine::dem {
 
-/// Fixed-point sums over grains, each grain's term rounded once (reduced over ranks as integers).
+/// Fixed-point sums, each pair's (or, for the kinetic part, each grain's) term rounded once; reduced over ranks
+/// as integers.
 ///   [0, 6)   Σ f |l| n⊗n (xx yy zz xy xz yz), each pair once; σ_contact = this / V
 ///   [6, 9)   affine stiffness Σ k_c l_a² n_a², each pair once: C_a = this / V, the stress change per unit
 ///            strain if every grain followed the cell; the pressure controller divides by it, so its gain

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -35,34 +36,21 @@ inline FixedPoint to_fixed(double x) {
 
 inline double from_fixed(FixedPoint v) { return static_cast<double>(v) / kFixedScale; }
 
-/// K running sums of to_fixed(term), the same integers as adding each to_fixed into a FixedPoint, but kept in
-/// three 64-bit words per sum (integer part; high and low halves of the fraction) so that adding a row of K terms
-/// is a handful of vector instructions instead of K scalar 128-bit conversions and additions. Exact while each
-/// row's count stays below 2³² per accumulator (one rank's grains in one step) and the sums are in range.
-template <std::size_t K>
-struct FixedRowSums {
-  std::uint64_t high[K] = {}, mid[K] = {}, low[K] = {};  // unsigned: wrapping adds, exact modulo 2^64
-
-  void add(const double* terms) {
-    bool finite = true;
-    for (std::size_t c = 0; c < K; ++c) finite &= std::abs(terms[c]) < kFixedLimit;
-    if (!finite) [[unlikely]]
-      for (std::size_t c = 0; c < K; ++c)
-        if (!(std::abs(terms[c]) < kFixedLimit)) fixed_point_overflow(terms[c]);
-    for (std::size_t c = 0; c < K; ++c) {
-      const auto h = static_cast<std::int64_t>(terms[c]);
-      const auto l = static_cast<std::int64_t>((terms[c] - static_cast<double>(h)) * kFractionScale);
-      high[c] += static_cast<std::uint64_t>(h);
-      mid[c] += static_cast<std::uint64_t>(l >> 32);  // l = 2³² (l >> 32) + (l & (2³² − 1)) exactly
-      low[c] += static_cast<std::uint64_t>(l & 0xffffffff);
-    }
-  }
-  /// Sum c as the FixedPoint that adding to_fixed of each term would give: 2⁶⁴ Σh + 2 (2³² Σmid + Σlow).
-  FixedPoint total(std::size_t c) const {
-    const auto h = static_cast<FixedPoint>(static_cast<std::int64_t>(high[c]));
-    const auto m = static_cast<FixedPoint>(static_cast<std::int64_t>(mid[c]));
-    return h * (static_cast<FixedPoint>(1) << 64) + 2 * (m * (static_cast<FixedPoint>(1) << 32) + static_cast<FixedPoint>(low[c]));
+/// A running sum of to_fixed(term) in three 64-bit words (integer part; high and low halves of the fraction):
+/// the same integer as adding each to_fixed into a FixedPoint, but a column of terms is added by a vector loop
+/// (add_fixed) instead of one scalar 128-bit conversion and addition per term. Exact while fewer than 2³² terms
+/// are added and the sum is in range.
+struct FixedWords {
+  std::uint64_t high = 0, mid = 0, low = 0;  // unsigned: wrapping adds, exact modulo 2^64
+  /// 2⁶⁴ Σh + 2 (2³² Σmid + Σlow), h and l = 2³² mid + low the two parts of each term's to_fixed.
+  FixedPoint total() const {
+    const auto h = static_cast<FixedPoint>(static_cast<std::int64_t>(high));
+    const auto m = static_cast<FixedPoint>(static_cast<std::int64_t>(mid));
+    return h * (static_cast<FixedPoint>(1) << 64) + 2 * (m * (static_cast<FixedPoint>(1) << 32) + static_cast<FixedPoint>(low));
   }
 };
+
+/// Adds to_fixed(x[k]) for k < n to `sum` (throws like to_fixed on a term out of range).
+void add_fixed(const double* x, std::size_t n, FixedWords& sum);
 
 }  // namespace phistar::engine::dem

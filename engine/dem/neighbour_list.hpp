@@ -48,6 +48,12 @@ class NeighbourList {
   double pair_contact(std::size_t q) const { return pair_contact_[q]; }
   double pair_root_mass(std::size_t q) const { return pair_root_mass_[q]; }
   double pair_radius(std::size_t q) const { return pair_radius_[q]; }
+  /// The slot arrays, for the vectorised force kernel.
+  const std::uint32_t* pair_a_data() const { return pair_a_.data(); }
+  const std::uint32_t* pair_b_data() const { return pair_b_.data(); }
+  const double* pair_contact_data() const { return pair_contact_.data(); }
+  const double* pair_root_mass_data() const { return pair_root_mass_.data(); }
+  const double* pair_radius_data() const { return pair_radius_.data(); }
   std::size_t pairs() const { return partner_.size(); }  ///< full-list entries
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
