@@ -88,6 +88,42 @@ TEST(ContactForces, NewtonsThirdLaw) {
   EXPECT_NEAR(stress(0, 1), stress(1, 0), 1e-12 * stress.trace());  // symmetric
 }
 
+// The dynamics' forces come from the vectorised kernel, the reported ones (pair_force: statistics, outputs) from
+// the scalar instantiation of the same code: each grain's force must be, bit for bit, the gid-ordered sum of
+// −f n over its touching partners, with f from pair_force — for both laws, clipped or not, with velocities and
+// a strain rate so that the dashpots act.
+TEST(ContactForces, VectorisedForcesAreTheSumsOfTheReportedPairForces) {
+  for (const ContactLaw law : {ContactLaw{ContactModel::linear, 1e4, 1.0, true}, ContactLaw{ContactModel::linear, 1e4, 0.5, false},
+                               ContactLaw{ContactModel::hertz, 1e6, 1.0, true}, ContactLaw{ContactModel::hertz, 1e6, 1.0, false}}) {
+    PeriodicCell cell;
+    DemParticles p = particles_from(dense_binary(), cell);
+    for (double& L : cell.length) L *= 0.99;
+    cell.strain_rate = {-2e-3, 1e-3, 5e-4};
+    for (std::size_t i = 0; i < p.owned; ++i)
+      for (int a = 0; a < 3; ++a) p.u[i][a] = 0.01 * std::sin(1.0 + 3.0 * static_cast<double>(i) + a);
+    NeighbourList list(0.3);
+    list.build(p, cell);
+    const GrainSums sums = compute_contact_forces(p, cell, list, law);
+    std::size_t touching = 0, different = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      Vec3 total{0.0, 0.0, 0.0};
+      for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::uint32_t j = list.partner(k);
+        const Vec3 l = cell.separation(p.s[i], p.s[j]);
+        const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+        if (dist >= p.radius[i] + p.radius[j]) continue;
+        ++touching;
+        const double f = pair_force(p, cell, law, static_cast<std::uint32_t>(i), j), inv = 1.0 / dist;
+        for (int a = 0; a < 3; ++a) total[a] += -(f * (l[a] * inv));
+      }
+      different += total != p.force[i];
+    }
+    EXPECT_EQ(different, 0u) << "grains whose force is not the sum of their pair forces";
+    EXPECT_EQ(touching, sums.contacts);
+    EXPECT_GT(touching, p.owned);
+  }
+}
+
 TEST(ContactForces, FccCrystalUnderPressure) {
   const double h = 1e-4;  // overlap
   const HardSphereState fcc = place_fcc(binary_composition(500, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
