@@ -158,7 +158,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t e = list.entry_pair(k);
       const double side = (e & NeighbourList::kSideB) ? 1.0 : -1.0;
-      total += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::vector_aligned);
+      total += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::element_aligned);
     }
     p.force[i] = {total[0], total[1], total[2]};
   }
