@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <set>
+#include <vector>
 
 #include "dem/contact_forces.hpp"
+#include "dem/exact_sum.hpp"
 #include "dem/neighbour_list.hpp"
 #include "ls/placement.hpp"
 #include "ls/seeding.hpp"
@@ -25,6 +28,31 @@ HardSphereState dense_binary() {
   return run_seeding(spec).state;
 }
 }  // namespace
+
+// add_fixed (three 64-bit words, vector loop) must give the very integer of adding each to_fixed into a 128-bit
+// sum — whatever the signs, magnitudes (1e−19 … 1e15) and count, in any order of the columns' blocks.
+TEST(ExactSum, WordSumsAreTheSumsOfToFixed) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-19.0, 15.0);
+  for (std::size_t n : {1u, 7u, 512u, 5000u}) {
+    std::vector<double> x(n);
+    for (double& v : x) v = unit(rng) * std::pow(10.0, exponent(rng));
+    x[0] = -0.0;
+    FixedPoint reference = 0;
+    for (double v : x) reference += to_fixed(v);
+    FixedWords words, reversed;
+    for (std::size_t k0 = 0; k0 < n; k0 += 512) add_fixed(x.data() + k0, std::min<std::size_t>(512, n - k0), words);
+    std::vector<double> back(x.rbegin(), x.rend());
+    add_fixed(back.data(), n, reversed);
+    EXPECT_TRUE(words.total() == reference) << "n = " << n;
+    EXPECT_TRUE(reversed.total() == reference) << "n = " << n;
+  }
+  std::vector<double> bad = {1.0, std::nan(""), 2.0};
+  FixedWords w;
+  EXPECT_THROW(add_fixed(bad.data(), bad.size(), w), std::overflow_error);
+  bad[1] = 1e19;
+  EXPECT_THROW(add_fixed(bad.data(), bad.size(), w), std::overflow_error);
+}
 
 TEST(NeighbourList, CompleteAndSortedByGid) {
   PeriodicCell cell;
