@@ -17,9 +17,6 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "the kernels read Vec3 arrays 
 // reported by pair_force() are the same bits. Branches are selects, so apart pairs are computed and discarded.
 [[gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }
 
-/// Minimum image of a reduced difference (PeriodicCell::image).
-[[gnu::always_inline]] inline double image(double d) { return select(d > 0.5, d - 1.0, select(d < -0.5, d + 1.0, d)); }
-
 struct PairInput {
   double sa[3], sb[3], ua[3], ub[3];  // reduced positions and peculiar velocities of a and b
   double contact, root_mass, radius;  // PairConstants
@@ -42,9 +39,9 @@ struct alignas(32) Force4 {
 template <ContactModel Model, bool Tensile>
 [[gnu::always_inline]] inline void pair_kernel(const PairInput& in, const Vec3& L, const Vec3& rate, double E,
                                                double zeta, PairResult& out) {
-  const double lx = image(in.sb[0] - in.sa[0]) * L[0];
-  const double ly = image(in.sb[1] - in.sa[1]) * L[1];
-  const double lz = image(in.sb[2] - in.sa[2]) * L[2];
+  const double lx = PeriodicCell::image(in.sb[0] - in.sa[0]) * L[0];
+  const double ly = PeriodicCell::image(in.sb[1] - in.sa[1]) * L[1];
+  const double lz = PeriodicCell::image(in.sb[2] - in.sa[2]) * L[2];
   const double dist2 = lx * lx + ly * ly + lz * lz;
   const auto touching = dist2 < in.contact * in.contact;
   const double dist = std::sqrt(dist2);

@@ -13,12 +13,10 @@ void add_fixed(const double* x, std::size_t n, FixedWords& sum) {
     const double a = std::abs(x[k]);
     const bool ok = a < kFixedLimit;
     bad += ok ? 0 : 1;
-    const double v = ok ? x[k] : 0.0;
-    const auto h = static_cast<std::int64_t>(v);
-    const auto l = static_cast<std::int64_t>((v - static_cast<double>(h)) * kFractionScale);
-    high += static_cast<std::uint64_t>(h);
-    mid += static_cast<std::uint64_t>(l >> 32);  // l = 2³² (l >> 32) + (l & (2³² − 1)) exactly
-    low += static_cast<std::uint64_t>(l & 0xffffffff);
+    const FixedParts v = fixed_parts(ok ? x[k] : 0.0);
+    high += static_cast<std::uint64_t>(v.high);
+    mid += static_cast<std::uint64_t>(v.low >> 32);  // low = 2³² (low >> 32) + (low & (2³² − 1)) exactly
+    low += static_cast<std::uint64_t>(v.low & 0xffffffff);
   }
   if (bad) [[unlikely]]
     for (std::size_t k = 0; k < n; ++k)

@@ -27,11 +27,19 @@ inline constexpr double kFixedLimit = 9.2e18;                   // < 2^63
   throw std::overflow_error("exact sum: term " + std::to_string(x) + " is not finite or too large");
 }
 
+/// The two parts of an in-range x: to_fixed(x) = 2⁶⁴ high + 2 low.
+struct FixedParts {
+  std::int64_t high, low;
+};
+inline FixedParts fixed_parts(double x) {
+  const auto high = static_cast<std::int64_t>(x);  // truncation (one instruction; std::trunc is a libm call)
+  return {high, static_cast<std::int64_t>((x - static_cast<double>(high)) * kFractionScale)};  // exact difference
+}
+
 inline FixedPoint to_fixed(double x) {
   if (!(std::abs(x) < kFixedLimit)) [[unlikely]] fixed_point_overflow(x);
-  const auto high = static_cast<std::int64_t>(x);  // truncation (one instruction; std::trunc is a libm call)
-  const auto low = static_cast<std::int64_t>((x - static_cast<double>(high)) * kFractionScale);  // exact difference
-  return static_cast<FixedPoint>(high) * (static_cast<FixedPoint>(1) << 64) + static_cast<FixedPoint>(low) * 2;
+  const FixedParts v = fixed_parts(x);
+  return static_cast<FixedPoint>(v.high) * (static_cast<FixedPoint>(1) << 64) + static_cast<FixedPoint>(v.low) * 2;
 }
 
 inline double from_fixed(FixedPoint v) { return static_cast<double>(v) / kFixedScale; }

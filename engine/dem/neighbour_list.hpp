@@ -43,12 +43,9 @@ class NeighbourList {
   std::size_t pair_count() const { return pair_a_.size(); }
   std::uint32_t pair_a(std::size_t q) const { return pair_a_[q]; }
   std::uint32_t pair_b(std::size_t q) const { return pair_b_[q]; }
-  /// Constants of pair q, set at the build (the kernel reads them in slot order instead of gathering both grains'
-  /// radii and masses and dividing): r_a + r_b, √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b).
-  double pair_contact(std::size_t q) const { return pair_contact_[q]; }
-  double pair_root_mass(std::size_t q) const { return pair_root_mass_[q]; }
-  double pair_radius(std::size_t q) const { return pair_radius_[q]; }
-  /// The slot arrays, for the vectorised force kernel.
+  /// The slot arrays, for the vectorised force kernel. Besides a and b, each slot's constants, set at the build
+  /// (read in slot order instead of gathering both grains' radii and masses and dividing): r_a + r_b,
+  /// √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b).
   const std::uint32_t* pair_a_data() const { return pair_a_.data(); }
   const std::uint32_t* pair_b_data() const { return pair_b_.data(); }
   const double* pair_contact_data() const { return pair_contact_.data(); }

@@ -27,12 +27,9 @@ struct PeriodicCell {
     return r;
   }
 
-  /// Minimum image of a reduced difference of two coordinates in [0, 1): two compares, no rounding call.
-  static double image(double ds) {
-    if (ds > 0.5) return ds - 1.0;
-    if (ds < -0.5) return ds + 1.0;
-    return ds;
-  }
+  /// Minimum image of a reduced difference of two coordinates in [0, 1): two compares, no rounding call, written
+  /// as selects so that the vectorised force kernel can use it.
+  static double image(double ds) { return ds > 0.5 ? ds - 1.0 : (ds < -0.5 ? ds + 1.0 : ds); }
 
   /// Wraps a reduced coordinate into [0, 1).
   static double wrap(double s) {

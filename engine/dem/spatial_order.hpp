@@ -11,9 +11,6 @@
 
 namespace phistar::engine::dem {
 
-/// Morton key of a reduced position in [0, 1)³ on a 2^10 grid per axis (30 bits: x, y, z interleaved).
-std::uint32_t morton_key(const Vec3& s);
-
 /// Drops the ghosts and reorders the owned grains by Morton key (ties by gid, so the order is unique).
 void sort_spatially(DemParticles& p);
 
