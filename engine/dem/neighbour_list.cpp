@@ -132,14 +132,18 @@ bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const
   double strain = 0.0;
   for (int k = 0; k < 3; ++k) strain = std::max(strain, std::abs(cell.length[k] / length_at_build_[k] - 1.0));
   double max_disp2 = 0.0;
+  // Displacement relative to the affine motion of the cell: the reduced displacement scaled by the current cell.
+  // Flat arrays and written-out components, for the vectoriser (a maximum is exact in any order).
+  const double* s = p.s.data()->data();
+  const double* s0 = s_at_build_.data()->data();
+  const double L0 = cell.length[0], L1 = cell.length[1], L2 = cell.length[2];
+#pragma omp simd reduction(max : max_disp2)
   for (std::size_t i = 0; i < p.owned; ++i) {
-    // Displacement relative to the affine motion of the cell: the reduced displacement scaled by the current cell.
-    double d2 = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const double ds = PeriodicCell::image(p.s[i][k] - s_at_build_[i][k]);
-      d2 += ds * ds * cell.length[k] * cell.length[k];
-    }
-    max_disp2 = std::max(max_disp2, d2);
+    const double dx = PeriodicCell::image(s[3 * i] - s0[3 * i]) * L0;
+    const double dy = PeriodicCell::image(s[3 * i + 1] - s0[3 * i + 1]) * L1;
+    const double dz = PeriodicCell::image(s[3 * i + 2] - s0[3 * i + 2]) * L2;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    max_disp2 = max_disp2 > d2 ? max_disp2 : d2;
   }
   return 2.0 * std::sqrt(max_disp2) + strain * (2.0 * max_radius_ + skin_) > skin_;
 }
