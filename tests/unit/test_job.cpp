@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 
 #include "job.hpp"
@@ -150,6 +151,24 @@ TEST(Job, EveryPaperJobParsesWithItsSeriesSize) {
     ++files;
   }
   EXPECT_GE(files, 4);
+}
+
+TEST(Sweep, EverySweepJobExpandsToResolvedSeries) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(source_dir() / "jobs/sweeps")) {
+    if (entry.path().extension() != ".toml") continue;
+    const auto jobs = io::load_jobs(entry.path().string());
+    EXPECT_GE(jobs.size(), 2u) << entry.path() << " sweeps nothing";
+    std::set<std::string> labels;
+    for (const auto& job : jobs) {
+      EXPECT_TRUE(job.has_dem) << entry.path();
+      EXPECT_EQ(job.system.composition.total(), job.system.n) << entry.path();
+      EXPECT_TRUE(labels.insert(job.sweep_label).second) << entry.path() << ": two series named " << job.sweep_label;
+      EXPECT_EQ(io::parse_job(job.to_toml(), "resolved").to_toml(), job.to_toml()) << entry.path();
+    }
+    ++files;
+  }
+  EXPECT_GE(files, 3);
 }
 
 namespace {
