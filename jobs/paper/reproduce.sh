@@ -15,9 +15,10 @@ ranks=${2:-2}
 per_sample=${3:-1}
 shift $(( $# < 3 ? $# : 3 ))
 codes=("$@")
-# Longest samples first (seconds per sample on one core, bench/RESULTS.md 2026-12-13: A00 ~430, A01 ~410,
-# B20 ~210, … E20 ~5), so that the queue ends on short ones.
-[ ${#codes[@]} -gt 0 ] || codes=(A00 A01 B20 B11 B21 B10 C00 C11 C01 C20 C10 D21 D20 D10 E20)
+# Longest samples first, so that the queue ends on short ones. Mean seconds per sample on one core
+# (bench/RESULTS.md, 2026-12-13 "Table 1 in one run"): A00 275, A01 205, B20 144, B10 106, B21 102, B11 79,
+# C00 38, C11 35, C01 34, C10 31, C20 29, D21 11, D20 10, D10 8.5, E20 4.3.
+[ ${#codes[@]} -gt 0 ] || codes=(A00 A01 B20 B10 B21 B11 C00 C11 C01 C10 C20 D21 D20 D10 E20)
 phistar=${PHISTAR:-$root/build/app/phistar}
 [ -x "$phistar" ] || { echo "$0: no phistar executable at $phistar (build first, or set PHISTAR)" >&2; exit 2; }
 (( per_sample >= 1 && ranks % per_sample == 0 )) || { echo "$0: RANKS ($ranks) must be a multiple of RANKS_PER_SAMPLE ($per_sample)" >&2; exit 2; }
