@@ -11,6 +11,8 @@
 namespace phistar::engine {
 
 using Vec3 = std::array<double, 3>;
+// The DEM kernels (contact forces, list staleness) read std::vector<Vec3> as flat arrays of doubles.
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays must be contiguous triples of doubles");
 
 struct HardSphereState {
   double box = 0.0;  ///< edge L of the cubic periodic cell

@@ -10,7 +10,6 @@ namespace phistar::engine::dem {
 namespace {
 namespace stdx = std::experimental;
 using Four = stdx::fixed_size_simd<double, 4>;
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "the kernels read Vec3 arrays as flat arrays of doubles");
 
 // The pair arithmetic is plain scalar code, vectorised across pairs by `omp simd` loops: every lane rounds
 // exactly like the scalar code (IEEE operations, no contraction), so the forces of the dynamics and the ones
