@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   const auto comm = decomposition::Communicator::world();
   std::array<int, 3> rep{1, 1, 1};
   long warmup = 20000, steps = 5000;
-  double kappa = 1e4;
+  double kappa = 1e4, skin = engine::dem::DemOptions{}.skin, active_skin = engine::dem::DemOptions{}.active_skin;
   bool metis = false;
   std::string lammps;
   for (int k = 1; k < argc; ++k) {
@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
     else if (a == "--steps" && k + 1 < argc) steps = std::atol(argv[++k]);
     else if (a == "--kappa" && k + 1 < argc) kappa = std::atof(argv[++k]);
     else if (a == "--metis") metis = true;
+    else if (a == "--skin" && k + 1 < argc) skin = std::atof(argv[++k]);
+    else if (a == "--active-skin" && k + 1 < argc) active_skin = std::atof(argv[++k]);
     else if (a == "--lammps-data" && k + 1 < argc) lammps = argv[++k];
     else {
       if (comm.rank() == 0) std::fprintf(stderr, "usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE]\n");
@@ -93,6 +95,7 @@ int main(int argc, char** argv) {
   }
   engine::dem::DemOptions options;
   options.law.stiffness = kappa;
+  options.skin = skin, options.active_skin = active_skin;
   options.initial_velocity_scale = 0.1;
   auto partition_for = [&](const engine::Vec3& lengths,
                            const engine::HardSphereState& state) -> std::shared_ptr<const decomposition::Partition> {
@@ -133,7 +136,7 @@ int main(int argc, char** argv) {
     const auto all = decomposition::gather_state(comm, dem);
     if (comm.rank() == 0) write_lammps_data(lammps, all, dem.cell().length);
   }
-  const auto builds0 = dem.neighbours().builds();
+  const auto builds0 = dem.neighbours().builds(), sorts0 = dem.neighbours().activations();
   comm.barrier();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
@@ -142,11 +145,12 @@ int main(int argc, char** argv) {
   comm.barrier();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto pairs = comm.sum(static_cast<std::int64_t>(dem.neighbours().pairs()));
+  const auto active = comm.sum(static_cast<std::int64_t>(dem.neighbours().active().entry.size()));
   const auto ghosts = comm.sum(static_cast<std::int64_t>(dem.particles().size() - dem.particles().owned));
   // Cost of the final-state statistics (issue #4: < 5 % of the DEM run that made the state).
   comm.barrier();
   const auto s0 = std::chrono::steady_clock::now();
-  const auto stats = dem.statistics();
+  const auto stats = skin >= 0.2 ? dem.statistics() : engine::dem::NetworkStatistics{};
   comm.barrier();
   const double stats_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
   if (comm.rank() == 0)
@@ -154,11 +158,12 @@ int main(int argc, char** argv) {
                 stats_wall / (wall / static_cast<double>(steps)), stats.z_star(), stats.order.q6);
   if (comm.rank() == 0)
     std::printf("bench_dem N=%zu ranks=%d (%s) kappa=%g phi=%.4f steps=%ld wall=%.3f s  %.3e particle-steps/s  "
-                "(%.3e per rank)  cpu=%.3f s (rank 0: %.3e per CPU-second)  list entries/grain %.1f  ghosts/grain %.2f  "
-                "rebuilds %llu\n",
+                "(%.3e per rank)  cpu=%.3f s (rank 0: %.3e per CPU-second)  list entries/grain %.1f (active %.1f)  "
+                "ghosts/grain %.2f  rebuilds %llu  active re-sorts %llu\n",
                 dem.grains(), comm.size(), partition->describe().c_str(), kappa, dem.packing_fraction(), steps, wall,
                 static_cast<double>(dem.grains()) * steps / wall, static_cast<double>(dem.grains()) * steps / wall / comm.size(),
-                cpu, static_cast<double>(dem.particles().owned) * steps / cpu, static_cast<double>(pairs) / dem.grains(), static_cast<double>(ghosts) / dem.grains(),
-                static_cast<unsigned long long>(dem.neighbours().builds() - builds0));
+                cpu, static_cast<double>(dem.particles().owned) * steps / cpu, static_cast<double>(pairs) / dem.grains(), static_cast<double>(active) / dem.grains(),
+                static_cast<double>(ghosts) / dem.grains(), static_cast<unsigned long long>(dem.neighbours().builds() - builds0),
+                static_cast<unsigned long long>(dem.neighbours().activations() - sorts0));
   return 0;
 }

@@ -285,6 +285,7 @@ void read_dem(const toml::table& root, Job& job) {
   const toml::node* stress = s.take("stress");
   const auto dt = s.number("time_step_fraction", 0.0, 0.2, true, false, "time step / small–small contact duration");
   const auto skin = s.number("skin", 0.2, 5.0, false, false, "neighbour-list skin in d (≥ 0.2: the bond-order statistics use the lists)");
+  const auto active = s.number("active_skin", 0.0, 5.0, true, false, "gap (d) below which a listed pair enters the force kernel");
   const auto tau_c = s.number("relaxation_time", 0.0, 1e3, true, false, "pressure-controller time τ_c, in τ");
   const auto rate = s.number("max_strain_rate", 0.0, 1.0, true, false, "cap of |ε̇|, in 1/τ");
   const auto ftol = s.number("force_tolerance", 0.0, 1.0, true, false, "max net force on a non-rattler / (P⟨d⟩²)");
@@ -323,6 +324,9 @@ void read_dem(const toml::table& root, Job& job) {
   }
   if (dt) o.time_step_fraction = *dt;
   if (skin) o.skin = *skin;
+  if (active) o.active_skin = *active;
+  if (o.active_skin > o.skin)
+    s.fail("active_skin", s.take("active_skin"), "must be in (0, skin = " + fmt(o.skin) + "]");
   if (tau_c) o.relaxation_time = *tau_c;
   if (rate) o.max_strain_rate = *rate;
   if (ftol) o.force_tolerance = *ftol;
@@ -641,6 +645,7 @@ std::string Job::to_toml() const {
                                    {"stress", stress},
                                    {"time_step_fraction", o.time_step_fraction},
                                    {"skin", o.skin},
+                                   {"active_skin", o.active_skin},
                                    {"relaxation_time", o.relaxation_time},
                                    {"max_strain_rate", o.max_strain_rate},
                                    {"force_tolerance", o.force_tolerance},

@@ -74,14 +74,14 @@ template <ContactModel Model, bool Tensile>
 /// the 12 terms of each pair into terms[c · stride + q − q0]. Returns the number of touching pairs, counted once
 /// per owned member.
 template <ContactModel Model, bool Tensile, bool Shares>
-std::size_t pair_rows(const DemParticles& p, const NeighbourList& list, const Vec3& L, const Vec3& rate, double E,
+std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3& L, const Vec3& rate, double E,
                       double zeta, std::size_t q0, std::size_t q1, std::vector<Force4>& pair_force, double* terms,
                       std::size_t stride) {
-  const std::uint32_t* A = list.pair_a_data();
-  const std::uint32_t* B = list.pair_b_data();
-  const double* contact = list.pair_contact_data();
-  const double* root_mass = list.pair_root_mass_data();
-  const double* radius = list.pair_radius_data();
+  const std::uint32_t* A = slots.a.data();
+  const std::uint32_t* B = slots.b.data();
+  const double* contact = slots.contact.data();
+  const double* root_mass = slots.root_mass.data();
+  const double* radius = slots.radius.data();
   const double* s = p.s.data()->data();
   const double* u = p.u.data()->data();
   double* out_f = pair_force.data()->data();
@@ -113,7 +113,8 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   GrainSums sums;
   const Vec3 L = cell.length, rate = cell.strain_rate;
   const double E = law.stiffness, zeta = law.damping_ratio;
-  const std::size_t n_pairs = list.pair_count();
+  const PairSlots& slots = list.active();  // the apart pairs left out add ±0 (NeighbourList)
+  const std::size_t n_pairs = slots.size();
   pair_force.resize(n_pairs);
   std::size_t touching = 0;
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
@@ -123,10 +124,10 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   static constexpr int kColumn[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17};  // shares → GrainSums slots
   FixedWords words[GrainSums::kSize];
   if (terms.size() < 12 * kBlock) terms.resize(12 * kBlock);
-  const std::size_t owned_pairs = list.pair_begin(p.owned);
+  const std::size_t owned_pairs = slots.owned_a;
   for (std::size_t q0 = 0; q0 < owned_pairs; q0 += kBlock) {
     const std::size_t q1 = std::min(owned_pairs, q0 + kBlock);
-    touching += pair_rows<Model, Tensile, true>(p, list, L, rate, E, zeta, q0, q1, pair_force, terms.data(), kBlock);
+    touching += pair_rows<Model, Tensile, true>(p, slots, L, rate, E, zeta, q0, q1, pair_force, terms.data(), kBlock);
     for (int c = 0; c < 12; ++c) add_fixed(terms.data() + c * kBlock, q1 - q0, words[kColumn[c]]);
   }
   // Kinetic stress Σ m u ⊗ u, each grain's term rounded once.
@@ -143,16 +144,16 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   }
   for (std::size_t c = 0; c < GrainSums::kSize; ++c) sums.v[c] = words[c].total();
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
-  touching += pair_rows<Model, Tensile, false>(p, list, L, rate, E, zeta, list.pair_begin(p.owned), n_pairs,
-                                               pair_force, nullptr, 0);
+  touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force,
+                                               nullptr, 0);
   sums.contacts = touching;
   // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
   // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid
   // order, whatever the list holds beyond them. No branch: the side is a factor ±1, an exact multiplication.
   for (std::size_t i = 0; i < p.owned; ++i) {
     Four total = 0.0;
-    for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
-      const std::uint32_t e = list.entry_pair(k);
+    for (std::size_t k = slots.offset[i]; k < slots.offset[i + 1]; ++k) {
+      const std::uint32_t e = slots.entry[k];
       const double side = (e & NeighbourList::kSideB) ? 1.0 : -1.0;
       total += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::element_aligned);
     }

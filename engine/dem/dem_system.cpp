@@ -22,27 +22,27 @@ double time_step(const DemOptions& options, double m_min, double r_min) {
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
-    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin) {
+    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin, options.active_skin) {
   start(seed, nullptr);
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain)
-    : domain_(&domain), options_(options), list_(options.skin) {
+    : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
   start(seed, nullptr);
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain, const Vec3& lengths)
-    : domain_(&domain), options_(options), list_(options.skin) {
+    : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
   start(seed, &lengths);
 }
 
 DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options)
-    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin) {
+    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin, options.active_skin) {
   restore(snapshot);
 }
 
 DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options, Domain& domain)
-    : domain_(&domain), options_(options), list_(options.skin) {
+    : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
   restore(snapshot);
 }
 
@@ -165,7 +165,10 @@ void DemSystem::step() {
     for (int a = 0; a < 3; ++a) p_.s[i][a] = PeriodicCell::wrap(p_.s[i][a] + dt_ * p_.u[i][a] / cell_.length[a]);
   for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
   if (domain_->any(list_.stale(p_, cell_))) redistribute();
-  else domain_->refresh_ghosts(p_);
+  else {
+    domain_->refresh_ghosts(p_);
+    list_.refresh_active(p_, cell_);  // local: the forces are the same bits whenever it re-sorts
+  }
   compute_forces();
   update_strain_rates();
   kick();

@@ -48,6 +48,9 @@ struct DemOptions {
   /// against 1/50 (bench/RESULTS.md, 2026-12-13), for 2.5× fewer steps.
   double time_step_fraction = 0.05;
   double skin = 0.3;                   ///< neighbour-list skin, in d
+  /// Gap (in d) below which a listed pair is in the force kernel's active set (NeighbourList): the forces are the
+  /// same bits for any value in (0, skin]; it only trades kernel work against re-sorts.
+  double active_skin = 0.05;
   /// τ_c of the pressure controller, in τ. The affine stiffness overestimates a jammed disordered network's, so
   /// the real relaxation is slower than τ_c: with 1 τ a C01-like packing (N = 1372, κ = 1e4) still had a 1e−2
   /// stress error after 180 τ; with 0.05 τ it met every criterion at 180 τ (FCC converges with either).

@@ -74,33 +74,43 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
     offset_[i + 1] = partner_.size();
   }
   make_pairs(p);
+  activate(p, cell);
   s_at_build_.assign(p.s.begin(), p.s.begin() + static_cast<std::ptrdiff_t>(p.owned));
   length_at_build_ = cell.length;
   ++builds_;
 }
 
+void PairSlots::clear() {
+  a.clear(), b.clear(), contact.clear(), root_mass.clear(), radius.clear(), offset.clear(), entry.clear();
+  owned_a = 0;
+}
+
+void PairSlots::push(const PairSlots& from, std::size_t q) {
+  a.push_back(from.a[q]), b.push_back(from.b[q]);
+  contact.push_back(from.contact[q]), root_mass.push_back(from.root_mass[q]), radius.push_back(from.radius[q]);
+}
+
 void NeighbourList::make_pairs(const DemParticles& p) {
   const std::size_t owned = p.owned;
-  entry_pair_.assign(partner_.size(), 0);
-  pair_a_.clear(), pair_b_.clear();
-  pair_offset_.assign(owned + 1, 0);
+  PairSlots& s = all_;
+  s.clear();
+  s.offset = offset_;
+  s.entry.assign(partner_.size(), 0);
   std::vector<std::uint32_t> ghost_a, ghost_b;
   std::vector<std::size_t> ghost_entries;  // entries pointing to ghost-a pairs, fixed up below
-  for (std::size_t i = 0; i < owned; ++i) {
-    pair_offset_[i] = pair_a_.size();
+  for (std::size_t i = 0; i < owned; ++i)
     for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
       const std::uint32_t j = partner_[k];
       if (p.gid[j] > p.gid[i]) {
-        entry_pair_[k] = static_cast<std::uint32_t>(pair_a_.size());
-        pair_a_.push_back(static_cast<std::uint32_t>(i)), pair_b_.push_back(j);
+        s.entry[k] = static_cast<std::uint32_t>(s.a.size());
+        s.a.push_back(static_cast<std::uint32_t>(i)), s.b.push_back(j);
       } else if (j >= owned) {  // a ghost with the lower gid: its pair lives here, for i's force
-        entry_pair_[k] = static_cast<std::uint32_t>(ghost_a.size()) | kSideB;
+        s.entry[k] = static_cast<std::uint32_t>(ghost_a.size()) | kSideB;
         ghost_a.push_back(j), ghost_b.push_back(static_cast<std::uint32_t>(i));
         ghost_entries.push_back(k);
       }
     }
-  }
-  pair_offset_[owned] = pair_a_.size();
+  s.owned_a = s.a.size();
   // Entries whose partner is an owned grain of lower gid: the pair was made from the partner's list.
   for (std::size_t i = 0; i < owned; ++i)
     for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
@@ -112,40 +122,81 @@ void NeighbourList::make_pairs(const DemParticles& p) {
       if (at == last || *at != i)  // lists are symmetric unless two grains share a gid
         throw std::logic_error("neighbour list: grain gid " + std::to_string(p.gid[i]) + " is missing from the list of gid " +
                                std::to_string(p.gid[j]) + " (duplicate global ids?)");
-      entry_pair_[k] = entry_pair_[static_cast<std::size_t>(at - partner_.begin())] | kSideB;
+      s.entry[k] = s.entry[static_cast<std::size_t>(at - partner_.begin())] | kSideB;
     }
-  const auto base = static_cast<std::uint32_t>(pair_a_.size());
-  for (std::size_t k : ghost_entries) entry_pair_[k] = ((entry_pair_[k] & ~kSideB) + base) | kSideB;
-  pair_a_.insert(pair_a_.end(), ghost_a.begin(), ghost_a.end());
-  pair_b_.insert(pair_b_.end(), ghost_b.begin(), ghost_b.end());
-  if (pair_a_.size() >= kSideB) throw std::length_error("neighbour list: more than 2^31 pairs on one rank");
-  const std::size_t n = pair_a_.size();
-  pair_contact_.resize(n), pair_root_mass_.resize(n), pair_radius_.resize(n);
+  const auto base = static_cast<std::uint32_t>(s.a.size());
+  for (std::size_t k : ghost_entries) s.entry[k] = ((s.entry[k] & ~kSideB) + base) | kSideB;
+  s.a.insert(s.a.end(), ghost_a.begin(), ghost_a.end());
+  s.b.insert(s.b.end(), ghost_b.begin(), ghost_b.end());
+  if (s.a.size() >= kSideB) throw std::length_error("neighbour list: more than 2^31 pairs on one rank");
+  const std::size_t n = s.a.size();
+  s.contact.resize(n), s.root_mass.resize(n), s.radius.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
-    const PairConstants c = pair_constants(p, pair_a_[q], pair_b_[q]);
-    pair_contact_[q] = c.contact, pair_root_mass_[q] = c.root_mass, pair_radius_[q] = c.radius;
+    const PairConstants c = pair_constants(p, s.a[q], s.b[q]);
+    s.contact[q] = c.contact, s.root_mass[q] = c.root_mass, s.radius[q] = c.radius;
   }
 }
 
-bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const {
-  if (s_at_build_.size() != p.owned) return true;
+void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
+  constexpr std::uint32_t kNone = ~0u;
+  active_.clear();
+  active_slot_.assign(all_.size(), kNone);
+  for (std::size_t q = 0; q < all_.size(); ++q) {
+    if (q == all_.owned_a) active_.owned_a = active_.size();
+    const Vec3 l = cell.separation(p.s[all_.a[q]], p.s[all_.b[q]]);
+    const double cut = all_.contact[q] + active_skin_;
+    if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] < cut * cut) {
+      active_slot_[q] = static_cast<std::uint32_t>(active_.size());
+      active_.push(all_, q);
+    }
+  }
+  if (all_.owned_a == all_.size()) active_.owned_a = active_.size();
+  // Each grain's active entries: its whole-list entries in the same (partner-gid) order, inactive ones left out.
+  active_.offset.assign(p.owned + 1, 0);
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    for (std::size_t k = all_.offset[i]; k < all_.offset[i + 1]; ++k) {
+      const std::uint32_t e = all_.entry[k], q = active_slot_[e & ~kSideB];
+      if (q != kNone) active_.entry.push_back(q | (e & kSideB));
+    }
+    active_.offset[i + 1] = active_.entry.size();
+  }
+  s_at_active_.assign(p.s.begin(), p.s.end());
+  length_at_active_ = cell.length;
+  ++activations_;
+}
+
+bool NeighbourList::refresh_active(const DemParticles& p, const PeriodicCell& cell) {
+  if (active_skin_ >= skin_) return false;  // every listed pair is active
+  if (s_at_active_.size() == p.size() && excursion(p, cell, s_at_active_, length_at_active_, p.size()) <= active_skin_)
+    return false;
+  activate(p, cell);
+  return true;
+}
+
+double NeighbourList::excursion(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0v,
+                                const Vec3& L0v, std::size_t n) const {
   double strain = 0.0;
-  for (int k = 0; k < 3; ++k) strain = std::max(strain, std::abs(cell.length[k] / length_at_build_[k] - 1.0));
+  for (int k = 0; k < 3; ++k) strain = std::max(strain, std::abs(cell.length[k] / L0v[k] - 1.0));
   double max_disp2 = 0.0;
   // Displacement relative to the affine motion of the cell: the reduced displacement scaled by the current cell.
   // Flat arrays and written-out components, for the vectoriser (a maximum is exact in any order).
   const double* s = p.s.data()->data();
-  const double* s0 = s_at_build_.data()->data();
+  const double* s0 = s0v.data()->data();
   const double L0 = cell.length[0], L1 = cell.length[1], L2 = cell.length[2];
 #pragma omp simd reduction(max : max_disp2)
-  for (std::size_t i = 0; i < p.owned; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const double dx = PeriodicCell::image(s[3 * i] - s0[3 * i]) * L0;
     const double dy = PeriodicCell::image(s[3 * i + 1] - s0[3 * i + 1]) * L1;
     const double dz = PeriodicCell::image(s[3 * i + 2] - s0[3 * i + 2]) * L2;
     const double d2 = dx * dx + dy * dy + dz * dz;
     max_disp2 = max_disp2 > d2 ? max_disp2 : d2;
   }
-  return 2.0 * std::sqrt(max_disp2) + strain * (2.0 * max_radius_ + skin_) > skin_;
+  return 2.0 * std::sqrt(max_disp2) + strain * (2.0 * max_radius_ + skin_);
+}
+
+bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const {
+  if (s_at_build_.size() != p.owned) return true;
+  return excursion(p, cell, s_at_build_, length_at_build_, p.owned) > skin_;
 }
 
 }  // namespace phistar::engine::dem

@@ -11,6 +11,12 @@
 /// pair and says which side it is.
 /// Rebuilt when the largest displacement since the build (plus the cell's deformation acting on the longest
 /// cutoff) could bring an unlisted pair into contact: 2·max|Δr| + max|ΔL/L|·(2 r_max + skin) > skin.
+/// The force kernel runs over the *active* pairs only: the pairs whose gap was below `active_skin` when they were
+/// last sorted (activate(), at every build and whenever the same test with active_skin, counted from that sort and
+/// over owned and ghost grains alike, fails: a local decision, no communication). The others are certainly apart,
+/// and an apart pair adds exactly ±0 to a force and 0 to the fixed-point sums, so the forces are the same bits as
+/// over the whole list while the kernel skips most of the skin's ~40 % of apart pairs. The whole list (skin) stays
+/// for the statistics, the bond order and the check's overlap scan.
 #pragma once
 
 #include <cstdint>
@@ -20,9 +26,29 @@
 
 namespace phistar::engine::dem {
 
+/// Pair slots for the force kernel (see NeighbourList). Slot q is the pair (a[q], b[q]), gid_a < gid_b, with its
+/// constants set at the build (read in slot order instead of gathering both grains' radii and masses and dividing):
+/// r_a + r_b, √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b). Slots [0, owned_a) have an owned
+/// a, grouped by a; the rest a ghost a. Owned grain i's full-list entries are [offset[i], offset[i + 1]) of
+/// `entry`, in partner-gid order, each a slot with kSideB set when i is the pair's b.
+struct PairSlots {
+  static constexpr std::uint32_t kSideB = 1u << 31;
+  std::vector<std::uint32_t> a, b;
+  std::vector<double> contact, root_mass, radius;
+  std::size_t owned_a = 0;
+  std::vector<std::size_t> offset;
+  std::vector<std::uint32_t> entry;
+  std::size_t size() const { return a.size(); }
+  void clear();
+  /// Appends slot q of `from`.
+  void push(const PairSlots& from, std::size_t q);
+};
+
 class NeighbourList {
  public:
-  explicit NeighbourList(double skin) : skin_(skin) {}
+  /// `active_skin` (≤ skin; negative: = skin) is the gap below which a pair is active (see above).
+  explicit NeighbourList(double skin, double active_skin = -1.0)
+      : skin_(skin), active_skin_(active_skin < 0.0 || active_skin > skin ? skin : active_skin) {}
 
   /// Lists, for each owned grain, every grain (owned or ghost) within cutoff. `max_radius` is the largest radius
   /// of the whole system (all ranks: the staleness test and the cell-size check must be the same everywhere);
@@ -30,43 +56,39 @@ class NeighbourList {
   void build(const DemParticles& p, const PeriodicCell& cell, double max_radius = 0.0);
   /// True when motion or cell deformation since build() may have made the lists incomplete.
   bool stale(const DemParticles& p, const PeriodicCell& cell) const;
+  /// Re-sorts the active pairs from the current positions (owned grains and ghosts) when motion or deformation
+  /// since the last sort may have brought an inactive pair into contact; returns whether it did.
+  bool refresh_active(const DemParticles& p, const PeriodicCell& cell);
 
   std::size_t begin(std::size_t i) const { return offset_[i]; }
   std::size_t end(std::size_t i) const { return offset_[i + 1]; }
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
-  /// Pair slot of full-list entry k, with kSideB set when the list's owner is the pair's b.
-  std::uint32_t entry_pair(std::size_t k) const { return entry_pair_[k]; }
-  static constexpr std::uint32_t kSideB = 1u << 31;
-  /// Pair slots: [pair_begin(i), pair_begin(i + 1)) have a = owned grain i; [pair_begin(owned), pair_count())
-  /// have a ghost a.
-  std::size_t pair_begin(std::size_t i) const { return pair_offset_[i]; }
-  std::size_t pair_count() const { return pair_a_.size(); }
-  std::uint32_t pair_a(std::size_t q) const { return pair_a_[q]; }
-  std::uint32_t pair_b(std::size_t q) const { return pair_b_[q]; }
-  /// The slot arrays, for the vectorised force kernel. Besides a and b, each slot's constants, set at the build
-  /// (read in slot order instead of gathering both grains' radii and masses and dividing): r_a + r_b,
-  /// √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b).
-  const std::uint32_t* pair_a_data() const { return pair_a_.data(); }
-  const std::uint32_t* pair_b_data() const { return pair_b_.data(); }
-  const double* pair_contact_data() const { return pair_contact_.data(); }
-  const double* pair_root_mass_data() const { return pair_root_mass_.data(); }
-  const double* pair_radius_data() const { return pair_radius_.data(); }
+  static constexpr std::uint32_t kSideB = PairSlots::kSideB;
+  /// The active pairs (the force kernel's slots).
+  const PairSlots& active() const { return active_; }
+  /// Every pair of the list, in the same layout.
+  const PairSlots& all_pairs() const { return all_; }
   std::size_t pairs() const { return partner_.size(); }  ///< full-list entries
   std::uint64_t builds() const { return builds_; }
+  std::uint64_t activations() const { return activations_; }  ///< sorts of the active pairs, builds included
   double skin() const { return skin_; }
+  double active_skin() const { return active_skin_; }
 
  private:
   void make_pairs(const DemParticles& p);
-  double skin_;
+  void activate(const DemParticles& p, const PeriodicCell& cell);
+  /// 2·max|Δr| + max|ΔL/L|·(2 r_max + skin) since (s0, L0) over the first n grains.
+  double excursion(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0, const Vec3& L0,
+                   std::size_t n) const;
+  double skin_, active_skin_;
   std::vector<std::size_t> offset_;
   std::vector<std::uint32_t> partner_;
-  std::vector<std::uint32_t> entry_pair_, pair_a_, pair_b_;
-  std::vector<std::size_t> pair_offset_;
-  std::vector<double> pair_contact_, pair_root_mass_, pair_radius_;
-  std::vector<Vec3> s_at_build_;
-  Vec3 length_at_build_{0, 0, 0};
+  PairSlots all_, active_;
+  std::vector<Vec3> s_at_build_, s_at_active_;
+  Vec3 length_at_build_{0, 0, 0}, length_at_active_{0, 0, 0};
   double max_radius_ = 0.0;
-  std::uint64_t builds_ = 0;
+  std::uint64_t builds_ = 0, activations_ = 0;
+  std::vector<std::uint32_t> active_slot_;  // scratch: all_ slot → active_ slot (or kNone)
 };
 
 }  // namespace phistar::engine::dem

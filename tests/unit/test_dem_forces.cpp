@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <set>
@@ -97,6 +98,60 @@ TEST(NeighbourList, StaleAfterMotionOrStrain) {
   EXPECT_FALSE(list.stale(p, cell));
   cell.length[2] *= 1.06;  // 10 % in all: 0.34 > skin
   EXPECT_TRUE(list.stale(p, cell));
+}
+
+// The force kernel runs over the active pairs (gap below active_skin at their last sort, re-sorted when motion
+// could close a gap): as grains and cell move, every touching pair must stay active, and the forces and exact sums
+// must be the very bits of the kernel over the whole list.
+TEST(NeighbourList, ActivePairsKeepEveryContactAndGiveTheWholeListsForces) {
+  PeriodicCell cell;
+  DemParticles p = particles_from(dense_binary(), cell);
+  for (double& L : cell.length) L *= 0.99;
+  for (std::size_t i = 0; i < p.owned; ++i)
+    for (int a = 0; a < 3; ++a) p.u[i][a] = 0.01 * std::sin(2.0 + 5.0 * static_cast<double>(i) + a);
+  cell.strain_rate = {-1e-3, 5e-4, 0.0};
+  NeighbourList list(0.3, 0.04), whole(0.3);
+  list.build(p, cell);
+  const ContactLaw law{ContactModel::linear, 1e4, 1.0};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> kick(-0.003, 0.003);
+  std::size_t resorts = 0, builds = 0, checked = 0;
+  for (int step = 0; step < 120; ++step) {
+    for (std::size_t i = 0; i < p.owned; ++i)
+      for (int a = 0; a < 3; ++a) p.s[i][a] = PeriodicCell::wrap(p.s[i][a] + kick(rng) / cell.length[a]);
+    cell.length[step % 3] *= 1.0 - 2e-4;
+    if (list.stale(p, cell)) list.build(p, cell), ++builds;
+    else resorts += list.refresh_active(p, cell);
+    const PairSlots& act = list.active();
+    ASSERT_LT(act.entry.size(), list.pairs());
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      std::set<std::uint32_t> active_partners;
+      for (std::size_t k = act.offset[i]; k < act.offset[i + 1]; ++k) {
+        const std::uint32_t q = act.entry[k] & ~PairSlots::kSideB;
+        active_partners.insert(act.a[q] == i ? act.b[q] : act.a[q]);
+      }
+      for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::uint32_t j = list.partner(k);
+        const Vec3 l = cell.separation(p.s[i], p.s[j]);
+        if (std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]) < p.radius[i] + p.radius[j]) {
+          ASSERT_TRUE(active_partners.count(j)) << "step " << step << ": touching pair " << i << ", " << j << " inactive";
+          ++checked;
+        }
+      }
+    }
+    if (step % 10 == 0) {
+      whole.build(p, cell);
+      const GrainSums a = compute_contact_forces(p, cell, list, law);
+      const std::vector<Vec3> fa = p.force;
+      const GrainSums b = compute_contact_forces(p, cell, whole, law);
+      EXPECT_TRUE(fa == p.force) << "step " << step;
+      EXPECT_TRUE(a.v == b.v) << "step " << step;
+      EXPECT_EQ(a.contacts, b.contacts);
+    }
+  }
+  EXPECT_GT(resorts, 3u);  // the re-sort was exercised, not only the builds
+  EXPECT_GT(checked, 120 * p.owned);
+  std::printf("active pairs: %zu builds, %zu re-sorts\n", builds, resorts);
 }
 
 TEST(ContactForces, NewtonsThirdLaw) {

@@ -11,6 +11,7 @@
 
 #include "dem/dem_system.hpp"
 #include "ls/placement.hpp"
+#include "ls/seeding.hpp"
 
 using namespace phistar::engine;
 using namespace phistar::engine::dem;
@@ -165,4 +166,24 @@ TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocit
   dem.run_until(20.0);
   EXPECT_NEAR(kinetic() / e1, std::exp(-2.0 * options.settle_damping * (dem.time() - t1)), 1e-4);
   EXPECT_EQ(dem.check().max_overlap, 0.0) << "grains touch: the gas is not dilute";
+}
+
+TEST(DemSystem, TheActiveSkinChangesNoBitOfTheTrajectory) {
+  // A compaction from a seeded binary state, with the force kernel over the whole list (active_skin = skin) and
+  // over pairs within a thin gap, re-sorted often: every grain's position and velocity must be the same bits.
+  SeedSpec spec;
+  spec.composition = binary_composition(300, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
+  const HardSphereState seed = run_seeding(spec).state;
+  DemOptions whole, thin;
+  whole.active_skin = whole.skin;
+  thin.active_skin = 0.01;
+  DemSystem a(seed, whole), b(seed, thin);
+  for (int k = 0; k < 8000; ++k) a.step(), b.step();
+  ASSERT_GT(b.neighbours().activations(), b.neighbours().builds() + 10) << "the re-sort was not exercised";
+  ASSERT_LT(b.neighbours().active().entry.size(), a.neighbours().active().entry.size());
+  EXPECT_GT(a.contacts().size(), seed.size());  // touching pairs: a contact network, not a gas
+  EXPECT_TRUE(a.particles().s == b.particles().s);
+  EXPECT_TRUE(a.particles().u == b.particles().u);
+  EXPECT_EQ(a.cell().length, b.cell().length);
 }
