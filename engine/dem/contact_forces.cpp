@@ -120,7 +120,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
   // sums, each rounded to fixed point (exact_sum.hpp) and added as integers, so the totals do not depend on the
   // order or on which rank holds the pair; apart pairs add 0.
-  constexpr std::size_t kBlock = 512;
+  constexpr std::size_t kBlock = 128;
   static constexpr int kColumn[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17};  // shares → GrainSums slots
   FixedWords words[GrainSums::kSize];
   if (terms.size() < 12 * kBlock) terms.resize(12 * kBlock);
