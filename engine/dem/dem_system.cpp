@@ -155,14 +155,36 @@ void DemSystem::step() {
   // On a continuation ramp κ and dt follow the clock (a function of time_ alone: a restart recomputes them).
   if (stages_.size() > 1) apply_level(level_at(time_));
   const double half = 0.5 * dt_, drag = settled_since_ >= 0.0 ? options_.settle_damping : 0.0;
+  // Flat arrays and written-out components, for the vectoriser (the same operations in the same order per
+  // component: the bits of the scalar loops). The owned count is read at each kick: a redistribution between the
+  // two changes it.
   auto kick = [&] {
-    for (std::size_t i = 0; i < p_.owned; ++i)
-      for (int a = 0; a < 3; ++a)
-        p_.u[i][a] += half * (p_.force[i][a] / p_.mass[i] - (cell_.strain_rate[a] + drag) * p_.u[i][a]);
+    const std::size_t n = p_.owned;
+    double* u = p_.u.data()->data();
+    const double* f = p_.force.data()->data();
+    const double* m = p_.mass.data();
+    const double c0 = cell_.strain_rate[0] + drag, c1 = cell_.strain_rate[1] + drag, c2 = cell_.strain_rate[2] + drag;
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      const double mi = m[i];
+      u[3 * i] += half * (f[3 * i] / mi - c0 * u[3 * i]);
+      u[3 * i + 1] += half * (f[3 * i + 1] / mi - c1 * u[3 * i + 1]);
+      u[3 * i + 2] += half * (f[3 * i + 2] / mi - c2 * u[3 * i + 2]);
+    }
   };
   kick();
-  for (std::size_t i = 0; i < p_.owned; ++i)
-    for (int a = 0; a < 3; ++a) p_.s[i][a] = PeriodicCell::wrap(p_.s[i][a] + dt_ * p_.u[i][a] / cell_.length[a]);
+  {
+    const std::size_t n = p_.owned;
+    double* s = p_.s.data()->data();
+    const double* u = p_.u.data()->data();
+    const double L0 = cell_.length[0], L1 = cell_.length[1], L2 = cell_.length[2], dt = dt_;
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      s[3 * i] = PeriodicCell::wrap(s[3 * i] + dt * u[3 * i] / L0);
+      s[3 * i + 1] = PeriodicCell::wrap(s[3 * i + 1] + dt * u[3 * i + 1] / L1);
+      s[3 * i + 2] = PeriodicCell::wrap(s[3 * i + 2] + dt * u[3 * i + 2] / L2);
+    }
+  }
   for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
   if (domain_->any(list_.stale(p_, cell_))) redistribute();
   else {
