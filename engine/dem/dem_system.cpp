@@ -94,6 +94,9 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
 }
 
 void DemSystem::set_up() {
+  if (!(options_.active_skin > 0.0 && options_.active_skin <= options_.skin))
+    throw std::invalid_argument("DEM stage: active_skin " + std::to_string(options_.active_skin) +
+                                " must be in (0, skin = " + std::to_string(options_.skin) + "]");
   double r_min = INFINITY, r_max = 0.0, m_min = INFINITY;
   FixedPoint sums[2] = {0, 0};  // solid volume, Σ d
   for (std::size_t i = 0; i < p_.owned; ++i) {

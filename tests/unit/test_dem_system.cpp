@@ -186,4 +186,9 @@ TEST(DemSystem, TheActiveSkinChangesNoBitOfTheTrajectory) {
   EXPECT_TRUE(a.particles().s == b.particles().s);
   EXPECT_TRUE(a.particles().u == b.particles().u);
   EXPECT_EQ(a.cell().length, b.cell().length);
+  for (const double bad : {0.0, -0.1, whole.skin + 0.1}) {  // outside (0, skin]: refused, not clamped
+    DemOptions o;
+    o.active_skin = bad;
+    EXPECT_THROW(DemSystem(seed, o), std::invalid_argument) << bad;
+  }
 }
