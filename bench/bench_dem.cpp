@@ -8,6 +8,7 @@
 /// bench/lammps/ can run LAMMPS on exactly the same grains.
 /// Also times the contact statistics of the final state (DemSystem::statistics), in units of steps.
 /// Usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE]
+///                  [--skin D] [--active-skin D]   (DemOptions::skin, active_skin; statistics skipped below skin 0.2)
 #include <array>
 #include <chrono>
 #include <ctime>
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
     else if (a == "--active-skin" && k + 1 < argc) active_skin = std::atof(argv[++k]);
     else if (a == "--lammps-data" && k + 1 < argc) lammps = argv[++k];
     else {
-      if (comm.rank() == 0) std::fprintf(stderr, "usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE]\n");
+      if (comm.rank() == 0) std::fprintf(stderr, "usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE] [--skin D] [--active-skin D]\n");
       return 2;
     }
   }
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
   const auto stats = skin >= 0.2 ? dem.statistics() : engine::dem::NetworkStatistics{};
   comm.barrier();
   const double stats_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-  if (comm.rank() == 0)
+  if (comm.rank() == 0 && skin >= 0.2)  // the bond order needs lists of skin ≥ 0.2
     std::printf("statistics: %.3f s = the cost of %.0f steps (z* = %.3f, Q6 = %.4f)\n", stats_wall,
                 stats_wall / (wall / static_cast<double>(steps)), stats.z_star(), stats.order.q6);
   if (comm.rank() == 0)
