@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// Contact forces and the contact part of the stress tensor, for the owned grains of a DemParticles set.
 /// Each pair's force is computed once (the NeighbourList's active pair slots: apart pairs left out add ±0; the
-/// arithmetic is symmetric, so either side would give the same bits), by a loop vectorised across pairs (`omp simd`; lanes round like scalar code); then
-/// each owned grain sums its touching pairs over its full list, in partner-gid order, so its force is a fixed
-/// sequence of floating-point additions whatever the decomposition. The stress σ = (1/V) Σ_c f_c n_c ⊗ l_c
+/// arithmetic is symmetric, so either side would give the same bits), by a loop vectorised across pairs (`omp
+/// simd`; lanes round like scalar code); then each owned grain sums its touching pairs over its active entries, in
+/// partner-gid order, so its force is a fixed sequence of floating-point additions whatever the decomposition. The stress σ = (1/V) Σ_c f_c n_c ⊗ l_c
 /// (compression positive), the affine stiffness and the affine viscosity are summed over the pairs of owned
 /// lower-gid grains a, each pair's term rounded to fixed point (exact_sum.hpp) and added as an integer, so that
 /// the totals — which drive the pressure controller — are the same bits for any split of the grains over ranks.

@@ -167,7 +167,9 @@ void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
 
 bool NeighbourList::refresh_active(const DemParticles& p, const PeriodicCell& cell) {
   if (active_skin_ >= skin_) return false;  // every listed pair is active
-  if (s_at_active_.size() == p.size() && excursion(p, cell, s_at_active_, length_at_active_, p.size()) <= active_skin_)
+  // The margin (1e−9 relative) covers the rounding of the distances and displacements, far below it.
+  if (s_at_active_.size() == p.size() &&
+      excursion(p, cell, s_at_active_, length_at_active_, p.size()) <= active_skin_ * (1.0 - 1e-9))
     return false;
   activate(p, cell);
   return true;

@@ -66,8 +66,6 @@ class NeighbourList {
   static constexpr std::uint32_t kSideB = PairSlots::kSideB;
   /// The active pairs (the force kernel's slots).
   const PairSlots& active() const { return active_; }
-  /// Every pair of the list, in the same layout.
-  const PairSlots& all_pairs() const { return all_; }
   std::size_t pairs() const { return partner_.size(); }  ///< full-list entries
   std::uint64_t builds() const { return builds_; }
   std::uint64_t activations() const { return activations_; }  ///< sorts of the active pairs, builds included
