@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // DEM neighbour lists and contact forces: lists complete against brute force (binary 1:3 mixture), staleness
-// detection, Newton's third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
+// detection, the active pairs (every contact stays active as grains move; forces the same bits as over the whole
+// list), Newton's third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
 // contact pressure P = 2√2 f / (d − h)², i.e. f = P (d − h)² / (2√2).
 #include <gtest/gtest.h>
 
