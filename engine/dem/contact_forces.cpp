@@ -109,7 +109,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
 
 template <ContactModel Model, bool Tensile>
 GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
-                 std::vector<Force4>& pair_force, std::vector<double>& terms) {
+                 const SumScales& scales, std::vector<Force4>& pair_force, std::vector<double>& terms) {
   GrainSums sums;
   const Vec3 L = cell.length, rate = cell.strain_rate;
   const double E = law.stiffness, zeta = law.damping_ratio;
@@ -118,17 +118,21 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   pair_force.resize(n_pairs);
   std::size_t touching = 0;
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
-  // sums, each rounded to fixed point (exact_sum.hpp) and added as integers, so the totals do not depend on the
-  // order or on which rank holds the pair; apart pairs add 0.
+  // sums, each truncated to its group's quantum (exact_sum.hpp: add_scaled) and added as integers, so the totals
+  // do not depend on the order or on which rank holds the pair; apart pairs add 0.
   constexpr std::size_t kBlock = 128;
   static constexpr int kColumn[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17};  // shares → GrainSums slots
+  const int exponent[12] = {scales.stress,    scales.stress,    scales.stress,    scales.stress,
+                            scales.stress,    scales.stress,    scales.stiffness, scales.stiffness,
+                            scales.stiffness, scales.viscosity, scales.viscosity, scales.viscosity};
   FixedWords words[GrainSums::kSize];
   if (terms.size() < 12 * kBlock) terms.resize(12 * kBlock);
   const std::size_t owned_pairs = slots.owned_a;
   for (std::size_t q0 = 0; q0 < owned_pairs; q0 += kBlock) {
     const std::size_t q1 = std::min(owned_pairs, q0 + kBlock);
     touching += pair_rows<Model, Tensile, true>(p, slots, L, rate, E, zeta, q0, q1, pair_force, terms.data(), kBlock);
-    for (int c = 0; c < 12; ++c) add_fixed(terms.data() + c * kBlock, q1 - q0, words[kColumn[c]]);
+    for (int c = 0; c < 12; ++c)
+      add_scaled(terms.data() + c * kBlock, q1 - q0, exponent[c], sums.v[kColumn[c]], sums.overflow);
   }
   // Kinetic stress Σ m u ⊗ u, each grain's term rounded once.
   for (std::size_t i0 = 0; i0 < p.owned; i0 += kBlock) {
@@ -142,7 +146,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
     }
     for (int c = 0; c < 6; ++c) add_fixed(k + c * kBlock, n, words[GrainSums::kKinetic + c]);
   }
-  for (std::size_t c = 0; c < GrainSums::kSize; ++c) sums.v[c] = words[c].total();
+  for (int c = GrainSums::kKinetic; c < GrainSums::kKinetic + 6; ++c) sums.v[c] = words[c].total();
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
   touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force,
                                                nullptr, 0);
@@ -185,15 +189,35 @@ double pair_force(const DemParticles& p, const PeriodicCell& cell, const Contact
 }
 
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
-                                 const ContactLaw& law) {
+                                 const ContactLaw& law, const SumScales& scales) {
   // Per-pair scratch, kept between calls (one thread per rank).
   static thread_local std::vector<Force4> pair_force;
   static thread_local std::vector<double> terms;
   if (law.model == ContactModel::linear)
-    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, pair_force, terms)
-                               : forces<ContactModel::linear, false>(p, cell, list, law, pair_force, terms);
-  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, pair_force, terms)
-                             : forces<ContactModel::hertz, false>(p, cell, list, law, pair_force, terms);
+    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force, terms)
+                               : forces<ContactModel::linear, false>(p, cell, list, law, scales, pair_force, terms);
+  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, scales, pair_force, terms)
+                             : forces<ContactModel::hertz, false>(p, cell, list, law, scales, pair_force, terms);
+}
+
+namespace {
+int exponent_for(const std::array<FixedPoint, GrainSums::kSize>& v, int at) {
+  const double total = std::abs(from_fixed(v[at])) + std::abs(from_fixed(v[at + 1])) + std::abs(from_fixed(v[at + 2]));
+  if (!(total > 0.0)) return kScaledMaxExponent;
+  return std::clamp(kScaledBits - 9 - std::ilogb(total), kScaledMinExponent, kScaledMaxExponent);
+}
+}  // namespace
+
+SumScales SumScales::from(const GrainSums& previous) {
+  return {exponent_for(previous.v, GrainSums::kStress), exponent_for(previous.v, GrainSums::kStiffness),
+          exponent_for(previous.v, GrainSums::kViscosity)};
+}
+
+bool SumScales::coarsen() {
+  if (std::min({stress, stiffness, viscosity}) <= kScaledMinExponent) return false;
+  stress = std::max(kScaledMinExponent, stress - 16), stiffness = std::max(kScaledMinExponent, stiffness - 16);
+  viscosity = std::max(kScaledMinExponent, viscosity - 16);
+  return true;
 }
 
 namespace {

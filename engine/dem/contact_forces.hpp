@@ -5,11 +5,12 @@
 /// simd`; lanes round like scalar code); then each owned grain sums its touching pairs over its active entries, in
 /// partner-gid order, so its force is a fixed sequence of floating-point additions whatever the decomposition. The stress σ = (1/V) Σ_c f_c n_c ⊗ l_c
 /// (compression positive), the affine stiffness and the affine viscosity are summed over the pairs of owned
-/// lower-gid grains a, each pair's term rounded to fixed point (exact_sum.hpp) and added as an integer, so that
+/// lower-gid grains a, each pair's term truncated to its group's quantum (SumScales, exact_sum.hpp: add_scaled)
+/// and added as an integer, so that
 /// the totals — which drive the pressure controller — are the same bits for any split of the grains over ranks.
 /// The relative velocity of a pair includes the affine part ε̇ ∘ l of the deforming cell.
-/// Cost: ~70 flops and two square roots per active pair (touching or not: branches are selects), 12 fixed-point
-/// conversions per active pair of an owned a, then one 4-wide add per active full-list entry.
+/// Cost: ~70 flops and two square roots per active pair (touching or not: branches are selects), 12 one-word
+/// fixed-point conversions per active pair of an owned a, then one 4-wide add per active full-list entry.
 #pragma once
 
 #include <Eigen/Dense>
@@ -36,6 +37,8 @@ struct GrainSums {
   static constexpr int kStress = 0, kStiffness = 6, kKinetic = 9, kViscosity = 15, kSize = 18;
   std::array<FixedPoint, kSize> v{};
   std::size_t contacts = 0;  ///< touching pairs seen from this rank's owned grains (each pair from both sides)
+  /// Pair terms beyond their group's range (SumScales): the sums are then wrong and must be recomputed coarser.
+  std::uint64_t overflow = 0;
   Eigen::Matrix3d stress(double volume) const;   ///< contact + kinetic
   Eigen::Matrix3d kinetic(double volume) const;
   Eigen::Vector3d stiffness(double volume) const;
@@ -43,13 +46,26 @@ struct GrainSums {
   Eigen::Vector3d viscosity(double volume) const;
 };
 
+/// Quanta 2⁻ᵉ of the per-pair columns (add_scaled), one exponent per group: stress [0, 6), affine stiffness
+/// [6, 9), affine viscosity [15, 18). The kinetic columns are per grain and keep to_fixed's 2⁻⁶³.
+struct SumScales {
+  int stress = 40, stiffness = 40, viscosity = 40;
+  /// From the previous step's totals R of each group (the same on every rank, and saved in a checkpoint): a term
+  /// may reach 2⁸ R (a term is at most its group's total but for tensile dashpots and off-diagonal stresses), so
+  /// e = 46 − ⌊log₂ R⌋, within [kScaledMinExponent, kScaledMaxExponent]; resolution 2⁻⁴⁶ R or finer per term.
+  static SumScales from(const GrainSums& previous);
+  /// Every group 16 bits coarser (a term overflowed); false when one is already at the coarsest.
+  bool coarsen();
+};
+
 /// Normal force of the pair (i, j) (0 when apart), for outputs and statistics: the very kernel the dynamics use,
 /// so the reported forces are the same bits as the ones that moved the grains.
 double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law, std::uint32_t i,
                   std::uint32_t j);
 
-/// Overwrites p.force for the owned grains and returns this rank's sums (contacts, stiffness and kinetic terms).
+/// Overwrites p.force for the owned grains and returns this rank's sums (contacts, stiffness and kinetic terms),
+/// the per-pair columns at the quanta of `scales` (the default, 2⁻⁴⁰, holds terms below 2¹⁵; check `overflow`).
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
-                                 const ContactLaw& law);
+                                 const ContactLaw& law, const SumScales& scales = {});
 
 }  // namespace phistar::engine::dem

@@ -134,8 +134,24 @@ void DemSystem::redistribute() {
 }
 
 void DemSystem::compute_forces() {
-  sums_ = compute_contact_forces(p_, cell_, list_, options_.law);
-  domain_->sum(sums_.v);
+  // The per-pair columns' quanta follow the last step's totals (the same on every rank, restored by a snapshot);
+  // a term beyond its range — counted per term, so the count is the same on any decomposition — makes every rank
+  // recompute the step coarser.
+  SumScales scales = SumScales::from(sums_);
+  for (;;) {
+    GrainSums sums = compute_contact_forces(p_, cell_, list_, options_.law, scales);
+    std::array<FixedPoint, GrainSums::kSize + 1> reduced;
+    std::copy(sums.v.begin(), sums.v.end(), reduced.begin());
+    reduced.back() = static_cast<FixedPoint>(sums.overflow);
+    domain_->sum(reduced);
+    if (reduced.back() == 0) {
+      std::copy(reduced.begin(), reduced.end() - 1, sums.v.begin());
+      sums.overflow = 0;
+      sums_ = sums;
+      break;
+    }
+    if (!scales.coarsen()) fixed_point_overflow(INFINITY);  // a term beyond 2⁶² in the coarsest quantum
+  }
   stress_ = sums_.stress(cell_.volume());
 }
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "dem/exact_sum.hpp"
 
+#include <algorithm>
+
 namespace phistar::engine::dem {
 
 void add_fixed(const double* x, std::size_t n, FixedWords& sum) {
@@ -23,6 +25,26 @@ void add_fixed(const double* x, std::size_t n, FixedWords& sum) {
     for (std::size_t k = 0; k < n; ++k)
       if (!(std::abs(x[k]) < kFixedLimit)) fixed_point_overflow(x[k]);
   sum.high += high, sum.mid += mid, sum.low += low;
+}
+
+void add_scaled(const double* x, std::size_t n, int e, FixedPoint& sum, std::uint64_t& over) {
+  const double scale = std::ldexp(1.0, e), limit = std::ldexp(1.0, kScaledBits - e);
+  const FixedPoint unit = static_cast<FixedPoint>(1) << (kScaledMaxExponent - e);  // 2⁻ᵉ in quanta of 2⁻⁶⁴
+  for (std::size_t k0 = 0; k0 < n; k0 += 128) {  // ≤ 128 terms of ≤ 2⁵⁵ per 64-bit block sum
+    const std::size_t k1 = std::min(n, k0 + 128);
+    std::int64_t block = 0;
+    double largest = 0.0;
+#pragma omp simd reduction(+ : block) reduction(max : largest)
+    for (std::size_t k = k0; k < k1; ++k) {
+      const double a = std::abs(x[k]);
+      const double m = a < limit ? a : limit;  // a NaN clamps too (the comparison is false)
+      largest = largest > m ? largest : m;
+      block += static_cast<std::int64_t>(std::copysign(m, x[k]) * scale);  // exact product, truncated
+    }
+    if (largest >= limit) [[unlikely]]
+      for (std::size_t k = k0; k < k1; ++k) over += !(std::abs(x[k]) < limit);
+    sum += static_cast<FixedPoint>(block) * unit;
+  }
 }
 
 }  // namespace phistar::engine::dem

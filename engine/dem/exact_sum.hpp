@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /// Exact, order-independent sums of doubles for the global quantities that feed back into the dynamics (stress,
-/// affine stiffness, kinetic energy): each term is first rounded to a fixed quantum of 2⁻⁶³ (its integer part
+/// affine stiffness, kinetic energy). to_fixed / add_fixed: each term is first rounded to a fixed quantum of 2⁻⁶³ (its integer part
 /// and its fraction truncated at 2⁻⁶³, both exact operations but the one truncation) and then added as a 128-bit
 /// integer. Integer addition is associative, so any split of the grains over ranks and any reduction tree gives
 /// the same bits — the heart of decomposition-independent trajectories (DESIGN.md §4).
@@ -60,5 +60,17 @@ struct FixedWords {
 
 /// Adds to_fixed(x[k]) for k < n to `sum` (throws like to_fixed on a term out of range).
 void add_fixed(const double* x, std::size_t n, FixedWords& sum);
+
+/// A coarser exact sum for columns whose scale is known beforehand (the per-pair terms of the DEM kernel): each
+/// term is truncated to the quantum 2⁻ᵉ (one conversion to a 64-bit integer instead of two), the integers are
+/// added, and the block's sum enters a FixedPoint (quantum 2⁻⁶⁴) exactly, as e ≤ 64. The result is still an
+/// integer function of the terms alone, independent of order and of how the terms are split over blocks or
+/// ranks. A term must be below 2⁵⁵ quanta (kScaledBits), so that up to 128 terms cannot overflow the 64-bit
+/// block sum; larger ones (or NaN) are clamped to that limit and counted in `over` (the caller then recomputes
+/// with a coarser quantum).
+inline constexpr int kScaledBits = 55;
+inline constexpr int kScaledMinExponent = -7;  // 2^(55 + 7) = 2^62: the range of to_fixed
+inline constexpr int kScaledMaxExponent = 64;
+void add_scaled(const double* x, std::size_t n, int e, FixedPoint& sum, std::uint64_t& over);
 
 }  // namespace phistar::engine::dem

@@ -56,6 +56,52 @@ TEST(ExactSum, WordSumsAreTheSumsOfToFixed) {
   EXPECT_THROW(add_fixed(bad.data(), bad.size(), w), std::overflow_error);
 }
 
+// add_scaled (one conversion per term at the quantum 2⁻ᵉ) must give the integer Σ trunc(x·2ᵉ) · 2⁶⁴⁻ᵉ — whatever
+// the order, the split into calls and the count — for quanta from 2⁷ to 2⁻⁶⁴; terms beyond 2⁵⁵ quanta (or NaN)
+// are counted, not summed silently. SumScales leaves 2⁸ × the previous total of headroom.
+TEST(ExactSum, ScaledSumsAreExactIntegersOfTheTruncatedTerms) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), spread(-12.0, 0.0);
+  for (int e : {kScaledMinExponent, 0, 30, 46, kScaledMaxExponent}) {
+    for (std::size_t n : {1u, 127u, 129u, 3000u}) {
+      const double top = std::ldexp(1.0, kScaledBits - e);  // the range: 2⁵⁵ quanta
+      std::vector<double> x(n);
+      for (double& v : x) v = 0.999 * top * unit(rng) * std::pow(2.0, spread(rng));
+      FixedPoint reference = 0;
+      for (double v : x)
+        reference += static_cast<FixedPoint>(static_cast<std::int64_t>(v * std::ldexp(1.0, e))) *
+                     (static_cast<FixedPoint>(1) << (kScaledMaxExponent - e));
+      FixedPoint whole = 0, pieces = 0, reversed = 0;
+      std::uint64_t over = 0;
+      add_scaled(x.data(), n, e, whole, over);
+      for (std::size_t k0 = 0; k0 < n; k0 += 50) add_scaled(x.data() + k0, std::min<std::size_t>(50, n - k0), e, pieces, over);
+      std::vector<double> back(x.rbegin(), x.rend());
+      add_scaled(back.data(), n, e, reversed, over);
+      EXPECT_EQ(over, 0u);
+      EXPECT_TRUE(whole == reference && pieces == reference && reversed == reference) << "e = " << e << ", n = " << n;
+    }
+  }
+  std::vector<double> bad = {1.0, std::nan(""), 2.0, std::ldexp(1.0, kScaledBits - 30), -std::ldexp(1.0, kScaledBits - 30)};
+  FixedPoint sum = 0;
+  std::uint64_t over = 0;
+  add_scaled(bad.data(), bad.size(), 30, sum, over);
+  EXPECT_EQ(over, 3u);
+  // Scales: a previous stress total R gives a quantum in which 2⁸ R is still in range, and not much coarser.
+  for (double R : {1e-9, 1.0, 3.7e4, 1e12}) {
+    GrainSums previous;
+    previous.v[GrainSums::kStress] = to_fixed(R);
+    previous.v[GrainSums::kStiffness] = to_fixed(R);
+    previous.v[GrainSums::kViscosity + 2] = to_fixed(R);
+    const SumScales s = SumScales::from(previous);
+    for (int e : {s.stress, s.stiffness, s.viscosity}) {
+      EXPECT_LT(256.0 * R * std::ldexp(1.0, e), std::ldexp(1.0, kScaledBits)) << R;
+      if (e < kScaledMaxExponent)  // (2⁻⁶⁴ is the finest quantum)
+        EXPECT_GE(256.0 * R * std::ldexp(1.0, e), std::ldexp(1.0, kScaledBits - 2)) << R;
+    }
+  }
+  EXPECT_EQ(SumScales::from(GrainSums{}).stress, kScaledMaxExponent);  // no contacts yet: the finest quantum
+}
+
 TEST(NeighbourList, CompleteAndSortedByGid) {
   PeriodicCell cell;
   DemParticles p = particles_from(dense_binary(), cell);
