@@ -16,8 +16,8 @@ per_sample=${3:-1}
 shift $(( $# < 3 ? $# : 3 ))
 codes=("$@")
 # Longest samples first, so that the queue ends on short ones. Mean seconds per sample on one core
-# (bench/RESULTS.md, 2026-12-13 "Table 1 in one run"): A00 275, A01 205, B20 144, B10 106, B21 102, B11 79,
-# C00 38, C11 35, C01 34, C10 31, C20 29, D21 11, D20 10, D10 8.5, E20 4.3.
+# (bench/RESULTS.md, 2026-12-13 "Scaled one-word exact sums"): A00 180, A01 123, B20 63, B10 75, B21 64, B11 51,
+# C00 20, C11 21, C01 20, C10 14, C20 19, D21 7.8, D20 6.5, D10 6.4, E20 2.7.
 [ ${#codes[@]} -gt 0 ] || codes=(A00 A01 B20 B10 B21 B11 C00 C11 C01 C10 C20 D21 D20 D10 E20)
 phistar=${PHISTAR:-$root/build/app/phistar}
 [ -x "$phistar" ] || { echo "$0: no phistar executable at $phistar (build first, or set PHISTAR)" >&2; exit 2; }
