@@ -125,7 +125,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   const int exponent[12] = {scales.stress,    scales.stress,    scales.stress,    scales.stress,
                             scales.stress,    scales.stress,    scales.stiffness, scales.stiffness,
                             scales.stiffness, scales.viscosity, scales.viscosity, scales.viscosity};
-  FixedWords words[GrainSums::kSize];
+  FixedWords kinetic[6];  // the per-grain columns: to_fixed's quantum
   if (terms.size() < 12 * kBlock) terms.resize(12 * kBlock);
   const std::size_t owned_pairs = slots.owned_a;
   for (std::size_t q0 = 0; q0 < owned_pairs; q0 += kBlock) {
@@ -144,9 +144,9 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
       k[j] = m * u[0] * u[0], k[kBlock + j] = m * u[1] * u[1], k[2 * kBlock + j] = m * u[2] * u[2];
       k[3 * kBlock + j] = m * u[0] * u[1], k[4 * kBlock + j] = m * u[0] * u[2], k[5 * kBlock + j] = m * u[1] * u[2];
     }
-    for (int c = 0; c < 6; ++c) add_fixed(k + c * kBlock, n, words[GrainSums::kKinetic + c]);
+    for (int c = 0; c < 6; ++c) add_fixed(k + c * kBlock, n, kinetic[c]);
   }
-  for (int c = GrainSums::kKinetic; c < GrainSums::kKinetic + 6; ++c) sums.v[c] = words[c].total();
+  for (int c = 0; c < 6; ++c) sums.v[GrainSums::kKinetic + c] = kinetic[c].total();
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
   touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force,
                                                nullptr, 0);

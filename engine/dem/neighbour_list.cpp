@@ -42,7 +42,7 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
     g.bins[(static_cast<std::size_t>(bin_of(g, p.s[j], 0)) * g.nb[1] + bin_of(g, p.s[j], 1)) * g.nb[2] + bin_of(g, p.s[j], 2)]
         .push_back(static_cast<std::uint32_t>(j));
   }
-  offset_.assign(p.owned + 1, 0);
+  all_.offset.assign(p.owned + 1, 0);
   partner_.clear();
   std::vector<std::uint32_t> found;
   for (std::size_t i = 0; i < p.owned; ++i) {
@@ -71,7 +71,7 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
     }
     std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) { return p.gid[a] < p.gid[b]; });
     partner_.insert(partner_.end(), found.begin(), found.end());
-    offset_[i + 1] = partner_.size();
+    all_.offset[i + 1] = partner_.size();
   }
   make_pairs(p);
   activate(p, cell);
@@ -81,7 +81,7 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
 }
 
 void PairSlots::clear() {
-  a.clear(), b.clear(), contact.clear(), root_mass.clear(), radius.clear(), offset.clear(), entry.clear();
+  a.clear(), b.clear(), contact.clear(), root_mass.clear(), radius.clear();
   owned_a = 0;
 }
 
@@ -94,12 +94,11 @@ void NeighbourList::make_pairs(const DemParticles& p) {
   const std::size_t owned = p.owned;
   PairSlots& s = all_;
   s.clear();
-  s.offset = offset_;
   s.entry.assign(partner_.size(), 0);
   std::vector<std::uint32_t> ghost_a, ghost_b;
   std::vector<std::size_t> ghost_entries;  // entries pointing to ghost-a pairs, fixed up below
   for (std::size_t i = 0; i < owned; ++i)
-    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+    for (std::size_t k = all_.offset[i]; k < all_.offset[i + 1]; ++k) {
       const std::uint32_t j = partner_[k];
       if (p.gid[j] > p.gid[i]) {
         s.entry[k] = static_cast<std::uint32_t>(s.a.size());
@@ -113,11 +112,11 @@ void NeighbourList::make_pairs(const DemParticles& p) {
   s.owned_a = s.a.size();
   // Entries whose partner is an owned grain of lower gid: the pair was made from the partner's list.
   for (std::size_t i = 0; i < owned; ++i)
-    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+    for (std::size_t k = all_.offset[i]; k < all_.offset[i + 1]; ++k) {
       const std::uint32_t j = partner_[k];
       if (j >= owned || p.gid[j] > p.gid[i]) continue;
-      const auto first = partner_.begin() + static_cast<std::ptrdiff_t>(offset_[j]);
-      const auto last = partner_.begin() + static_cast<std::ptrdiff_t>(offset_[j + 1]);
+      const auto first = partner_.begin() + static_cast<std::ptrdiff_t>(all_.offset[j]);
+      const auto last = partner_.begin() + static_cast<std::ptrdiff_t>(all_.offset[j + 1]);
       const auto at = std::lower_bound(first, last, p.gid[i], [&](std::uint32_t x, std::int64_t g) { return p.gid[x] < g; });
       if (at == last || *at != i)  // lists are symmetric unless two grains share a gid
         throw std::logic_error("neighbour list: grain gid " + std::to_string(p.gid[i]) + " is missing from the list of gid " +
@@ -140,6 +139,7 @@ void NeighbourList::make_pairs(const DemParticles& p) {
 void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
   constexpr std::uint32_t kNone = ~0u;
   active_.clear();
+  active_.entry.clear();
   active_slot_.assign(all_.size(), kNone);
   for (std::size_t q = 0; q < all_.size(); ++q) {
     if (q == all_.owned_a) active_.owned_a = active_.size();

@@ -39,6 +39,7 @@ struct PairSlots {
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> entry;
   std::size_t size() const { return a.size(); }
+  /// Empties the slots (a, b, constants); `offset` and `entry` are rebuilt by their owner.
   void clear();
   /// Appends slot q of `from`.
   void push(const PairSlots& from, std::size_t q);
@@ -60,8 +61,8 @@ class NeighbourList {
   /// since the last sort may have brought an inactive pair into contact; returns whether it did.
   bool refresh_active(const DemParticles& p, const PeriodicCell& cell);
 
-  std::size_t begin(std::size_t i) const { return offset_[i]; }
-  std::size_t end(std::size_t i) const { return offset_[i + 1]; }
+  std::size_t begin(std::size_t i) const { return all_.offset[i]; }
+  std::size_t end(std::size_t i) const { return all_.offset[i + 1]; }
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
   static constexpr std::uint32_t kSideB = PairSlots::kSideB;
   /// The active pairs (the force kernel's slots).
@@ -79,7 +80,6 @@ class NeighbourList {
   double excursion(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0, const Vec3& L0,
                    std::size_t n) const;
   double skin_, active_skin_;
-  std::vector<std::size_t> offset_;
   std::vector<std::uint32_t> partner_;
   PairSlots all_, active_;
   std::vector<Vec3> s_at_build_, s_at_active_;
