@@ -41,7 +41,7 @@ MpiDomain::MpiDomain(Communicator comm, std::shared_ptr<const Partition> partiti
   recv_offset_.assign(comm_.size() + 1, 0);
 }
 
-void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double halo) {
+void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double reach) {
   const int ranks = comm_.size(), self = comm_.rank();
   p.truncate_to_owned();
 
@@ -65,11 +65,12 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double h
   for (std::size_t k = 0; k < arrived.size() / sizeof(GrainRecord); ++k) p.append(get<GrainRecord>(arrived, k));
   p.owned = p.size();
 
-  // Ghost plan: each owned grain to every rank whose region lies within the halo.
-  const engine::Vec3 h{halo / cell.length[0], halo / cell.length[1], halo / cell.length[2]};
+  // Ghost plan: each owned grain to every rank whose region lies within its radius + reach.
   std::vector<std::vector<std::uint32_t>> to(ranks);
   std::vector<int> targets;
   for (std::size_t i = 0; i < p.owned; ++i) {
+    const double halo = p.radius[i] + reach;
+    const engine::Vec3 h{halo / cell.length[0], halo / cell.length[1], halo / cell.length[2]};
     partition_->ghost_ranks(p.s[i], h, self, targets);
     for (int r : targets) to[r].push_back(static_cast<std::uint32_t>(i));
   }

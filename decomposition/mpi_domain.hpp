@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// The DEM stage's Domain on MPI: grains owned by position (a Partition), ghosts exchanged as byte records.
 /// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
-/// whose region is within the halo); refresh_ghosts() replays the plan with fresh positions and velocities.
+/// whose region is within its radius + reach); refresh_ghosts() replays the plan with fresh positions and velocities.
 /// Cost per refresh: one MPI_Alltoallv of 48 bytes per ghost; per redistribute: two exchanges (migration,
 /// ghosts), each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a pass over the owned grains.
 /// Counts are in bytes as int: one exchange is limited to 2 GiB (~26 M grains scattered from rank 0).
@@ -20,7 +20,7 @@ class MpiDomain final : public engine::dem::Domain {
  public:
   MpiDomain(Communicator comm, std::shared_ptr<const Partition> partition);
 
-  void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double halo) override;
+  void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double reach) override;
   void refresh_ghosts(engine::dem::DemParticles& p) override;
   void forward(std::vector<std::int32_t>& values) override;
   void forward(std::vector<double>& values, std::size_t width) override;

@@ -115,6 +115,7 @@ void DemSystem::set_up() {
   // The longest neighbour cutoff, padded by 1e−12 relative so that the ghost test (reduced coordinates) and the
   // list test (real distances), which round differently, can never disagree on a pair at the cutoff.
   halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
+  reach_ = (r_max + options_.skin) * (1.0 + 2e-12);  // r_i + reach_ ≥ (r_i + r_max + skin)(1 + 1e−12)
   dt_ = dem::time_step(options_, m_min, r_min);  // the free function (time_step() is the accessor)
   redistribute();
 }
@@ -129,7 +130,7 @@ void DemSystem::redistribute() {
       throw std::invalid_argument("DEM stage: cell length " + std::to_string(L) + " is below twice the neighbour cutoff " +
                                   std::to_string(halo_) + " (2 d_max + skin): use more grains");
   sort_spatially(p_);
-  domain_->redistribute(p_, cell_, halo_);
+  domain_->redistribute(p_, cell_, reach_);
   list_.build(p_, cell_, max_radius_);
 }
 

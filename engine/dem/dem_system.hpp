@@ -232,6 +232,7 @@ class DemSystem {
   GrainSums sums_;
   Eigen::Matrix3d stress_ = Eigen::Matrix3d::Zero();
   double dt_ = 0.0, time_ = 0.0, solid_volume_ = 0.0, mean_diameter_ = 0.0, halo_ = 0.0, max_radius_ = 0.0;
+  double reach_ = 0.0;  ///< a grain is a ghost wherever it is within its radius + reach_ of a rank (Domain)
   std::size_t grains_ = 0;
   bool cell_fixed_ = false;
   double settled_since_ = -1.0;  ///< DemOptions::settle_damping: when it switched on (−1: not yet)

@@ -25,9 +25,11 @@ class Domain {
   virtual ~Domain() = default;
 
   /// Drops the ghosts, moves every owned grain to the rank that owns its position (this is also how the seeded
-  /// state, all on the first rank, is scattered), then copies to each rank every remote grain within `halo`
-  /// (real units, per axis) of its region, appended after the owned grains.
-  virtual void redistribute(DemParticles& p, const PeriodicCell& cell, double halo) = 0;
+  /// state, all on the first rank, is scattered), then copies to each rank every remote grain i within
+  /// radius_i + `reach` (real units, per axis) of its region, appended after the owned grains. With reach =
+  /// r_max + skin every pair within r_i + r_j + skin has both grains on the ranks that own either, and a small grain
+  /// travels less far than a large one (for a 1:3 mixture its halo is 2.3 d instead of 3.3 d).
+  virtual void redistribute(DemParticles& p, const PeriodicCell& cell, double reach) = 0;
   /// Copies the owners' current positions and velocities into the ghosts made by the last redistribute().
   virtual void refresh_ghosts(DemParticles& p) = 0;
   /// Copies one value per owned grain into the ghost slots (values.size() == p.size()).

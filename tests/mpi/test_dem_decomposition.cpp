@@ -74,7 +74,7 @@ TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
     DemParticles p = particles_from(on_first_rank(comm), cell);
     cell.length = {dense_binary().box, dense_binary().box, dense_binary().box};
     decomposition::MpiDomain domain(comm, layout.partition);
-    domain.redistribute(p, cell, 3.0 + skin);
+    domain.redistribute(p, cell, 1.5 + skin);  // r_max + skin
     NeighbourList list(skin);
     list.build(p, cell);
 
@@ -131,7 +131,7 @@ TEST(Decomposition, ForcesAndSumsAreBitwiseTheSameOnOneAndTwoRanks) {
     DemParticles p = particles_from(on_first_rank(world), cell);
     cell = ref_cell;
     decomposition::MpiDomain domain(world, layout.partition);
-    domain.redistribute(p, cell, 3.3);
+    domain.redistribute(p, cell, 1.8);
     NeighbourList list(0.3);
     list.build(p, cell);
     GrainSums sums = compute_contact_forces(p, cell, list, law);

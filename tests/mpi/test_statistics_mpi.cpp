@@ -25,10 +25,10 @@ using decomposition::Communicator;
 namespace {
 /// The state in a cell shrunk by `squeeze`, on rank 0 of `comm` only (the others get nothing), distributed.
 DemParticles distributed(const HardSphereState& s, double squeeze, PeriodicCell& cell, decomposition::MpiDomain& domain,
-                         NeighbourList& list, double halo) {
+                         NeighbourList& list, double reach) {
   DemParticles p = particles_from(domain.rank() == 0 ? s : HardSphereState{}, cell);
   cell.length = {s.box * squeeze, s.box * squeeze, s.box * squeeze};
-  domain.redistribute(p, cell, halo);
+  domain.redistribute(p, cell, reach);
   list.build(p, cell);
   return p;
 }
@@ -61,7 +61,7 @@ TEST(StatisticsMpi, RattlerCascadesAcrossTheRankBoundary) {
   decomposition::MpiDomain domain(world, grid);
   PeriodicCell cell;
   NeighbourList list(0.2);
-  const DemParticles p = distributed(s, 0.999, cell, domain, list, 1.2);
+  const DemParticles p = distributed(s, 0.999, cell, domain, list, 0.7);
   const ContactNetwork net = find_contact_network(p, cell, list, domain);
   std::int64_t wrong = 0;
   for (std::size_t i = 0; i < p.owned; ++i) wrong += net.rattler[i] != ref_rattler.at(p.gid[i]);
@@ -80,7 +80,7 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     decomposition::MpiDomain domain(comm, partition);
     PeriodicCell cell;
     NeighbourList list(0.3);
-    const DemParticles p = distributed(s, 0.96, cell, domain, list, 3.3);
+    const DemParticles p = distributed(s, 0.96, cell, domain, list, 1.8);
     NetworkStatistics st = network_statistics(p, cell, list, law, 1.0, domain);
     st.order = bond_order(p, cell, list, domain);
     st.g_largest = pair_correlation(p, cell, 1, domain);
