@@ -92,7 +92,10 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double r
 
 template <typename Record, typename Pack, typename Unpack>
 void MpiDomain::replay(Pack pack, Unpack unpack) {
-  std::vector<std::byte> out(send_index_.size() * sizeof(Record)), in(recv_offset_.back() * sizeof(Record));
+  // The buffers live between calls (one refresh per step): resizing to the same size neither allocates nor clears.
+  std::vector<std::byte>& out = send_buffer_;
+  std::vector<std::byte>& in = recv_buffer_;
+  out.resize(send_index_.size() * sizeof(Record)), in.resize(recv_offset_.back() * sizeof(Record));
   for (std::size_t k = 0; k < send_index_.size(); ++k) put(out, k, pack(send_index_[k]));
   comm_.exchange(out, scaled(send_offset_, sizeof(Record)), in, scaled(recv_offset_, sizeof(Record)));
   for (std::size_t k = 0; k < recv_offset_.back(); ++k) unpack(first_ghost_ + k, get<Record>(in, k));

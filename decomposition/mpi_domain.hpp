@@ -47,6 +47,7 @@ class MpiDomain final : public engine::dem::Domain {
   std::vector<std::size_t> send_offset_;    ///< per rank, into send_index_ (size + 1)
   std::vector<std::size_t> recv_offset_;    ///< per rank, ghosts received (size + 1)
   std::size_t first_ghost_ = 0;
+  std::vector<std::byte> send_buffer_, recv_buffer_;  ///< replay()'s, kept between steps
 };
 
 }  // namespace phistar::decomposition
