@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
   const auto pairs = comm.sum(static_cast<std::int64_t>(dem.neighbours().pairs()));
   const auto active = comm.sum(static_cast<std::int64_t>(dem.neighbours().active().entry.size()));
   const auto ghosts = comm.sum(static_cast<std::int64_t>(dem.particles().size() - dem.particles().owned));
+  // Load balance: the pair slots each rank computes (its owned pairs and those with a ghost a), max over mean.
+  const auto slots = static_cast<double>(dem.neighbours().active().size());
+  const double imbalance = comm.max(slots) / (static_cast<double>(comm.sum(static_cast<std::int64_t>(slots))) / comm.size());
   // Cost of the final-state statistics (issue #4: < 5 % of the DEM run that made the state).
   comm.barrier();
   const auto s0 = std::chrono::steady_clock::now();
@@ -160,11 +163,11 @@ int main(int argc, char** argv) {
   if (comm.rank() == 0)
     std::printf("bench_dem N=%zu ranks=%d (%s) kappa=%g phi=%.4f steps=%ld wall=%.3f s  %.3e particle-steps/s  "
                 "(%.3e per rank)  cpu=%.3f s (rank 0: %.3e per CPU-second)  list entries/grain %.1f (active %.1f)  "
-                "ghosts/grain %.2f  rebuilds %llu  active re-sorts %llu\n",
+                "ghosts/grain %.2f  pair slots max/mean %.3f  rebuilds %llu  active re-sorts %llu\n",
                 dem.grains(), comm.size(), partition->describe().c_str(), kappa, dem.packing_fraction(), steps, wall,
                 static_cast<double>(dem.grains()) * steps / wall, static_cast<double>(dem.grains()) * steps / wall / comm.size(),
                 cpu, static_cast<double>(dem.particles().owned) * steps / cpu, static_cast<double>(pairs) / dem.grains(), static_cast<double>(active) / dem.grains(),
-                static_cast<double>(ghosts) / dem.grains(), static_cast<unsigned long long>(dem.neighbours().builds() - builds0),
+                static_cast<double>(ghosts) / dem.grains(), imbalance, static_cast<unsigned long long>(dem.neighbours().builds() - builds0),
                 static_cast<unsigned long long>(dem.neighbours().activations() - sorts0));
   return 0;
 }
