@@ -293,23 +293,26 @@ TEST(ContactForces, OutOfRangeTermsAreCountedAndTheOtherSumsUnchanged) {
   DemParticles p = particles_from(fcc, cell);
   for (double& L : cell.length) L *= (1.0 - h);
   for (double& r : p.radius) r = 0.5;
-  for (std::size_t i = 0; i < p.owned; ++i)  // closing speeds, so that the viscosity terms are not all alike
-    for (int a = 0; a < 3; ++a) p.u[i][a] = 1e-3 * std::sin(2.0 + 5.0 * static_cast<double>(i) + a);
+  // Slow relative motion: the dashpots change each force by < 1 % (at 1e−3 d/τ some Hertz pairs' forces cancel).
+  for (std::size_t i = 0; i < p.owned; ++i)
+    for (int a = 0; a < 3; ++a) p.u[i][a] = 1e-5 * std::sin(2.0 + 5.0 * static_cast<double>(i) + a);
   NeighbourList list(0.2);
   list.build(p, cell);
-  const ContactLaw law{ContactModel::linear, 1e4, 1.0};
-  const GrainSums first = compute_contact_forces(p, cell, list, law);
-  const SumScales fitted = SumScales::from(first);
-  const GrainSums in_range = compute_contact_forces(p, cell, list, law, fitted);
-  EXPECT_EQ(in_range.overflow, 0u);
-  SumScales fine = fitted;
-  fine.stress = kScaledMaxExponent;  // 0.5 · 2⁶⁴ ≫ 2⁵⁵
-  const GrainSums counted = compute_contact_forces(p, cell, list, law, fine);
-  EXPECT_EQ(counted.overflow, 3u * 6u * p.owned);  // 6 pairs per grain, 3 non-zero stress terms each
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_EQ(counted.v[GrainSums::kStiffness + c], in_range.v[GrainSums::kStiffness + c]) << c;
-    EXPECT_EQ(counted.v[GrainSums::kViscosity + c], in_range.v[GrainSums::kViscosity + c]) << c;
+  for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
+    SCOPED_TRACE(law.model == ContactModel::linear ? "linear" : "Hertz");  // (Hertz: NaN kn, cn for apart pairs)
+    const GrainSums first = compute_contact_forces(p, cell, list, law);
+    const SumScales fitted = SumScales::from(first);
+    const GrainSums in_range = compute_contact_forces(p, cell, list, law, fitted);
+    EXPECT_EQ(in_range.overflow, 0u);
+    SumScales fine = fitted;
+    fine.stress = kScaledMaxExponent;  // f d / 2 · 2⁶⁴ ≫ 2⁵⁵
+    const GrainSums counted = compute_contact_forces(p, cell, list, law, fine);
+    EXPECT_EQ(counted.overflow, 3u * 6u * p.owned);  // 6 pairs per grain, 3 non-zero stress terms each
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(counted.v[GrainSums::kStiffness + c], in_range.v[GrainSums::kStiffness + c]) << c;
+      EXPECT_EQ(counted.v[GrainSums::kViscosity + c], in_range.v[GrainSums::kViscosity + c]) << c;
+    }
+    EXPECT_NE(in_range.v[GrainSums::kViscosity], 0);
+    EXPECT_EQ(counted.contacts, in_range.contacts);
   }
-  EXPECT_NE(in_range.v[GrainSums::kViscosity], 0);
-  EXPECT_EQ(counted.contacts, in_range.contacts);
 }
