@@ -206,10 +206,11 @@ void DemSystem::step() {
     }
   }
   for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
-  if (domain_->any(list_.stale(p_, cell_))) redistribute();
+  const NeighbourList::Excursions moved = list_.excursions(p_, cell_);  // one pass for both tests
+  if (domain_->any(moved.stale)) redistribute();
   else {
     domain_->refresh_ghosts(p_);
-    list_.refresh_active(p_, cell_);  // local: the forces are the same bits whenever it re-sorts
+    list_.refresh_active(p_, cell_, moved);  // local: the forces are the same bits whenever it re-sorts
   }
   compute_forces();
   update_strain_rates();

@@ -166,19 +166,24 @@ void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
 }
 
 bool NeighbourList::refresh_active(const DemParticles& p, const PeriodicCell& cell) {
+  Excursions owned;
+  if (s_at_active_.size() == p.size()) owned.owned_active2 = max_displacement2(p, cell, s_at_active_, 0, p.owned);
+  return refresh_active(p, cell, owned);
+}
+
+bool NeighbourList::refresh_active(const DemParticles& p, const PeriodicCell& cell, const Excursions& owned) {
   if (active_skin_ >= skin_) return false;  // every listed pair is active
   // The margin (1e−9 relative) covers the rounding of the distances and displacements, far below it.
-  if (s_at_active_.size() == p.size() &&
-      excursion(p, cell, s_at_active_, length_at_active_, p.size()) <= active_skin_ * (1.0 - 1e-9))
-    return false;
+  if (s_at_active_.size() == p.size() && owned.owned_active2 < INFINITY) {
+    const double d2 = std::max(owned.owned_active2, max_displacement2(p, cell, s_at_active_, p.owned, p.size()));
+    if (excursion_of(d2, cell, length_at_active_) <= active_skin_ * (1.0 - 1e-9)) return false;
+  }
   activate(p, cell);
   return true;
 }
 
-double NeighbourList::excursion(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0v,
-                                const Vec3& L0v, std::size_t n) const {
-  double strain = 0.0;
-  for (int k = 0; k < 3; ++k) strain = std::max(strain, std::abs(cell.length[k] / L0v[k] - 1.0));
+double NeighbourList::max_displacement2(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0v,
+                                        std::size_t first, std::size_t last) const {
   double max_disp2 = 0.0;
   // Displacement relative to the affine motion of the cell: the reduced displacement scaled by the current cell.
   // Flat arrays and written-out components, for the vectoriser (a maximum is exact in any order).
@@ -186,19 +191,57 @@ double NeighbourList::excursion(const DemParticles& p, const PeriodicCell& cell,
   const double* s0 = s0v.data()->data();
   const double L0 = cell.length[0], L1 = cell.length[1], L2 = cell.length[2];
 #pragma omp simd reduction(max : max_disp2)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < last; ++i) {
     const double dx = PeriodicCell::image(s[3 * i] - s0[3 * i]) * L0;
     const double dy = PeriodicCell::image(s[3 * i + 1] - s0[3 * i + 1]) * L1;
     const double dz = PeriodicCell::image(s[3 * i + 2] - s0[3 * i + 2]) * L2;
     const double d2 = dx * dx + dy * dy + dz * dz;
     max_disp2 = max_disp2 > d2 ? max_disp2 : d2;
   }
+  return max_disp2;
+}
+
+double NeighbourList::excursion_of(double max_disp2, const PeriodicCell& cell, const Vec3& L0v) const {
+  double strain = 0.0;
+  for (int k = 0; k < 3; ++k) strain = std::max(strain, std::abs(cell.length[k] / L0v[k] - 1.0));
   return 2.0 * std::sqrt(max_disp2) + strain * (2.0 * max_radius_ + skin_);
+}
+
+double NeighbourList::excursion(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0v,
+                                const Vec3& L0v, std::size_t n) const {
+  return excursion_of(max_displacement2(p, cell, s0v, 0, n), cell, L0v);
 }
 
 bool NeighbourList::stale(const DemParticles& p, const PeriodicCell& cell) const {
   if (s_at_build_.size() != p.owned) return true;
   return excursion(p, cell, s_at_build_, length_at_build_, p.owned) > skin_;
+}
+
+NeighbourList::Excursions NeighbourList::excursions(const DemParticles& p, const PeriodicCell& cell) const {
+  Excursions out;
+  if (s_at_build_.size() != p.owned) return out;  // stale
+  const bool with_active = s_at_active_.size() >= p.owned;  // (the sort's ghosts are checked by refresh_active)
+  double build2 = 0.0, active2 = 0.0;
+  const double* s = p.s.data()->data();
+  const double* b0 = s_at_build_.data()->data();
+  const double* a0 = with_active ? s_at_active_.data()->data() : b0;
+  const double L0 = cell.length[0], L1 = cell.length[1], L2 = cell.length[2];
+  // max_displacement2's arithmetic for both references in one pass over the owned grains.
+#pragma omp simd reduction(max : build2, active2)
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double bx = PeriodicCell::image(s[3 * i] - b0[3 * i]) * L0;
+    const double by = PeriodicCell::image(s[3 * i + 1] - b0[3 * i + 1]) * L1;
+    const double bz = PeriodicCell::image(s[3 * i + 2] - b0[3 * i + 2]) * L2;
+    const double ax = PeriodicCell::image(s[3 * i] - a0[3 * i]) * L0;
+    const double ay = PeriodicCell::image(s[3 * i + 1] - a0[3 * i + 1]) * L1;
+    const double az = PeriodicCell::image(s[3 * i + 2] - a0[3 * i + 2]) * L2;
+    const double b2 = bx * bx + by * by + bz * bz, d2 = ax * ax + ay * ay + az * az;
+    build2 = build2 > b2 ? build2 : b2;
+    active2 = active2 > d2 ? active2 : d2;
+  }
+  out.stale = excursion_of(build2, cell, length_at_build_) > skin_;
+  out.owned_active2 = with_active ? active2 : INFINITY;
+  return out;
 }
 
 }  // namespace phistar::engine::dem

@@ -19,6 +19,7 @@
 /// for the statistics, the bond order and the check's overlap scan.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -61,6 +62,16 @@ class NeighbourList {
   /// since the last sort may have brought an inactive pair into contact; returns whether it did.
   bool refresh_active(const DemParticles& p, const PeriodicCell& cell);
 
+  /// stale() and the owned grains' part of refresh_active()'s test in one pass over them (the per-step order:
+  /// test, then — the owned grains unmoved — ghost refresh and refresh_active(p, cell, owned)). Maxima are exact
+  /// in any order, so the decisions are those of the two separate calls.
+  struct Excursions {
+    bool stale = true;
+    double owned_active2 = INFINITY;  ///< max |Δr|² of the owned grains since the last sort (∞: no sort to compare)
+  };
+  Excursions excursions(const DemParticles& p, const PeriodicCell& cell) const;
+  bool refresh_active(const DemParticles& p, const PeriodicCell& cell, const Excursions& owned);
+
   std::size_t begin(std::size_t i) const { return all_.offset[i]; }
   std::size_t end(std::size_t i) const { return all_.offset[i + 1]; }
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
@@ -79,6 +90,11 @@ class NeighbourList {
   /// 2·max|Δr| + max|ΔL/L|·(2 r_max + skin) since (s0, L0) over the first n grains.
   double excursion(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0, const Vec3& L0,
                    std::size_t n) const;
+  /// max |Δr|² since s0 over grains [first, last), Δr the reduced displacement scaled by the current cell.
+  double max_displacement2(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0,
+                           std::size_t first, std::size_t last) const;
+  /// The test's value from a max |Δr|²: 2 max|Δr| + max|ΔL/L| (2 r_max + skin) since L0.
+  double excursion_of(double max_disp2, const PeriodicCell& cell, const Vec3& L0) const;
   double skin_, active_skin_;
   std::vector<std::uint32_t> partner_;
   PairSlots all_, active_;

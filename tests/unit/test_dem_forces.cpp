@@ -167,8 +167,16 @@ TEST(NeighbourList, ActivePairsKeepEveryContactAndGiveTheWholeListsForces) {
     for (std::size_t i = 0; i < p.owned; ++i)
       for (int a = 0; a < 3; ++a) p.s[i][a] = PeriodicCell::wrap(p.s[i][a] + kick(rng) / cell.length[a]);
     cell.length[step % 3] *= 1.0 - 2e-4;
-    if (list.stale(p, cell)) list.build(p, cell), ++builds;
-    else resorts += list.refresh_active(p, cell);
+    // The one-pass test (the dynamics' path) decides as the two separate calls do.
+    const NeighbourList::Excursions moved = list.excursions(p, cell);
+    ASSERT_EQ(moved.stale, list.stale(p, cell)) << "step " << step;
+    if (moved.stale) list.build(p, cell), ++builds;
+    else {
+      NeighbourList separate = list;
+      const bool resorted = list.refresh_active(p, cell, moved);
+      ASSERT_EQ(resorted, separate.refresh_active(p, cell)) << "step " << step;
+      resorts += resorted;
+    }
     const PairSlots& act = list.active();
     ASSERT_LT(act.entry.size(), list.pairs());
     for (std::size_t i = 0; i < p.owned; ++i) {
