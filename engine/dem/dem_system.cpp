@@ -112,10 +112,11 @@ void DemSystem::set_up() {
   mean_diameter_ = from_fixed(sums[1]) / static_cast<double>(grains_);
   max_radius_ = r_max;
   m_min_ = m_min, r_min_ = r_min;
-  // The longest neighbour cutoff, padded by 1e−12 relative so that the ghost test (reduced coordinates) and the
-  // list test (real distances), which round differently, can never disagree on a pair at the cutoff.
+  // The longest neighbour cutoff (the cell-size check), and the ghosts' reach beyond a grain's radius, padded so
+  // that r_i + reach_ ≥ (r_i + r_max + skin)(1 + 1e−12): the ghost test (reduced coordinates) and the list test
+  // (real distances), which round differently, can never disagree on a pair at the cutoff.
   halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
-  reach_ = (r_max + options_.skin) * (1.0 + 2e-12);  // r_i + reach_ ≥ (r_i + r_max + skin)(1 + 1e−12)
+  reach_ = (r_max + options_.skin) * (1.0 + 2e-12);
   dt_ = dem::time_step(options_, m_min, r_min);  // the free function (time_step() is the accessor)
   redistribute();
 }
