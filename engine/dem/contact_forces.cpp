@@ -70,34 +70,21 @@ template <ContactModel Model, bool Tensile>
   out.share[11] = select(touching, cn * az, zero);
 }
 
-/// y clamped to ±limit, with its sign (a NaN becomes ±limit: the comparison is false).
-[[gnu::always_inline]] inline double clamped(double y, double limit) {
-  const double a = std::abs(y);
-  return std::copysign(a < limit ? a : limit, y);
-}
-
-/// What pair_rows does with the 12 terms of each pair beside its force.
-enum class Terms {
-  none,    ///< pairs of a ghost a: counted by a's owner
-  stored,  ///< written to terms[c · stride + q − q0] (the fallback that counts overflows: add_scaled)
-  summed,  ///< truncated to their group's quantum and added as integers into 12 block sums, in the loop
-};
-
-/// The block sums of Terms::summed: Σ trunc(term · 2^e) per column (terms clamped at 2^kScaledBits quanta, like
-/// add_scaled), and how many terms were clamped: if any, the caller redoes the block with Terms::stored +
-/// add_scaled, which counts them per column as before (the count is what makes the step be recomputed coarser).
+/// The block sums of pair_rows<…, true>: Σ trunc(scaled_term(term, 2^e)) per column and the count of terms out of
+/// range — add_scaled's two steps, so the same integers and the same count as add_scaled over the 12 columns (the
+/// count makes the step be recomputed coarser).
 struct BlockSums {
   std::int64_t v[12];
   std::int64_t over;  ///< terms clamped
 };
 
-/// Pair results of slots [q0, q1) (at most 128, so that Terms::summed cannot overflow its 64-bit sums), vectorised
-/// across pairs: fn into pair_force (x, y, z, 0) and the 12 terms as `How` says. Returns the number of touching
-/// pairs, counted once per owned member.
-template <ContactModel Model, bool Tensile, Terms How>
+/// Pair results of slots [q0, q1) (at most 128, so that the block sums cannot overflow their 64 bits), vectorised
+/// across pairs: fn into pair_force (x, y, z, 0) and, with Sums, the 12 terms of each pair summed into `block` at
+/// the quanta 2⁻ᵉ of `scale`. Returns the number of touching pairs, counted once per owned member.
+template <ContactModel Model, bool Tensile, bool Sums>
 std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3& L, const Vec3& rate, double E,
-                      double zeta, std::size_t q0, std::size_t q1, std::vector<Force4>& pair_force, double* terms,
-                      std::size_t stride, const double* scale = nullptr, BlockSums* block = nullptr) {
+                      double zeta, std::size_t q0, std::size_t q1, std::vector<Force4>& pair_force,
+                      const double* scale = nullptr, BlockSums* block = nullptr) {
   const std::uint32_t* A = slots.a.data();
   const std::uint32_t* B = slots.b.data();
   const double* contact = slots.contact.data();
@@ -108,10 +95,9 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
   double* out_f = pair_force.data()->data();
   const auto owned = static_cast<std::uint32_t>(p.owned);
   std::size_t touching = 0;
-  // Terms::summed: add_scaled's operations on each term, with the power-of-two scale applied first (exact, so
-  // clamping |x| 2^e at 2^kScaledBits is clamping |x| at 2^(kScaledBits − e)): the same integers.
+  // Sums: add_scaled's steps on each term (scaled_term, truncation), so the same integers.
   const double s0 = scale ? scale[0] : 0.0, s1 = scale ? scale[1] : 0.0, s2 = scale ? scale[2] : 0.0;
-  constexpr double limit = static_cast<double>(std::int64_t{1} << kScaledBits);
+  constexpr double limit = kScaledLimit;
   std::int64_t b0 = 0, b1 = 0, b2 = 0, b3 = 0, b4 = 0, b5 = 0, b6 = 0, b7 = 0, b8 = 0, b9 = 0, b10 = 0, b11 = 0;
   std::int64_t over = 0;
 #pragma omp simd reduction(+ : touching, over, b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11)
@@ -123,21 +109,14 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
     pair_kernel<Model, Tensile>(in, L, rate, E, zeta, r);
     touching += static_cast<std::size_t>(r.touching) * ((A[q] < owned) + (B[q] < owned));
     out_f[4 * q] = r.fn[0], out_f[4 * q + 1] = r.fn[1], out_f[4 * q + 2] = r.fn[2], out_f[4 * q + 3] = 0.0;
-    if constexpr (How == Terms::stored) {
-      double* t = terms + (q - q0);  // written out: a loop here would stop the vectoriser
-      t[0] = r.share[0], t[stride] = r.share[1], t[2 * stride] = r.share[2], t[3 * stride] = r.share[3];
-      t[4 * stride] = r.share[4], t[5 * stride] = r.share[5], t[6 * stride] = r.share[6];
-      t[7 * stride] = r.share[7], t[8 * stride] = r.share[8], t[9 * stride] = r.share[9];
-      t[10 * stride] = r.share[10], t[11 * stride] = r.share[11];
-    }
-    if constexpr (How == Terms::summed) {
-      // Written out, like the stores above; no references to the sums either, or the loop stays scalar.
-      const double c0 = clamped(r.share[0] * s0, limit), c1 = clamped(r.share[1] * s0, limit);
-      const double c2 = clamped(r.share[2] * s0, limit), c3 = clamped(r.share[3] * s0, limit);
-      const double c4 = clamped(r.share[4] * s0, limit), c5 = clamped(r.share[5] * s0, limit);
-      const double c6 = clamped(r.share[6] * s1, limit), c7 = clamped(r.share[7] * s1, limit);
-      const double c8 = clamped(r.share[8] * s1, limit), c9 = clamped(r.share[9] * s2, limit);
-      const double c10 = clamped(r.share[10] * s2, limit), c11 = clamped(r.share[11] * s2, limit);
+    if constexpr (Sums) {
+      // Written out (a loop here would stop the vectoriser); no references to the sums either, or the loop stays scalar.
+      const double c0 = scaled_term(r.share[0], s0), c1 = scaled_term(r.share[1], s0);
+      const double c2 = scaled_term(r.share[2], s0), c3 = scaled_term(r.share[3], s0);
+      const double c4 = scaled_term(r.share[4], s0), c5 = scaled_term(r.share[5], s0);
+      const double c6 = scaled_term(r.share[6], s1), c7 = scaled_term(r.share[7], s1);
+      const double c8 = scaled_term(r.share[8], s1), c9 = scaled_term(r.share[9], s2);
+      const double c10 = scaled_term(r.share[10], s2), c11 = scaled_term(r.share[11], s2);
       over += (std::abs(c0) >= limit) + (std::abs(c1) >= limit) + (std::abs(c2) >= limit) + (std::abs(c3) >= limit) +
               (std::abs(c4) >= limit) + (std::abs(c5) >= limit) + (std::abs(c6) >= limit) + (std::abs(c7) >= limit) +
               (std::abs(c8) >= limit) + (std::abs(c9) >= limit) + (std::abs(c10) >= limit) + (std::abs(c11) >= limit);
@@ -149,7 +128,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
       b10 += static_cast<std::int64_t>(c10), b11 += static_cast<std::int64_t>(c11);
     }
   }
-  if constexpr (How == Terms::summed) *block = {{b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11}, over};
+  if constexpr (Sums) *block = {{b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11}, over};
   return touching;
 }
 
@@ -164,7 +143,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   pair_force.resize(n_pairs);
   std::size_t touching = 0;
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
-  // sums, each truncated to its group's quantum (exact_sum.hpp: add_scaled) and added as integers, so the totals
+  // sums, each truncated to its group's quantum (exact_sum.hpp: scaled_term, as add_scaled) and added as integers, so the totals
   // do not depend on the order or on which rank holds the pair; apart pairs add 0.
   constexpr std::size_t kBlock = 128;
   static constexpr int kColumn[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17};  // shares → GrainSums slots
@@ -172,25 +151,16 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
                             scales.stress,    scales.stress,    scales.stiffness, scales.stiffness,
                             scales.stiffness, scales.viscosity, scales.viscosity, scales.viscosity};
   FixedWords kinetic[6];  // the per-grain columns: to_fixed's quantum
-  if (terms.size() < 12 * kBlock) terms.resize(12 * kBlock);
+  if (terms.size() < 6 * kBlock) terms.resize(6 * kBlock);
   const std::size_t owned_pairs = slots.owned_a;
   const double scale[3] = {std::ldexp(1.0, scales.stress), std::ldexp(1.0, scales.stiffness),
                            std::ldexp(1.0, scales.viscosity)};
   for (std::size_t q0 = 0; q0 < owned_pairs; q0 += kBlock) {
     const std::size_t q1 = std::min(owned_pairs, q0 + kBlock);
     BlockSums block;
-    const std::size_t t = pair_rows<Model, Tensile, Terms::summed>(p, slots, L, rate, E, zeta, q0, q1, pair_force,
-                                                                  nullptr, 0, scale, &block);
-    if (block.over == 0) [[likely]] {
-      touching += t;
-      for (int c = 0; c < 12; ++c)  // 2⁻ᵉ in quanta of 2⁻⁶⁴
-        sums.v[kColumn[c]] += static_cast<FixedPoint>(block.v[c]) * (static_cast<FixedPoint>(1) << (kScaledMaxExponent - exponent[c]));
-      continue;
-    }
-    // A term beyond its range (or NaN): the same block again, through add_scaled, which counts them.
-    touching += pair_rows<Model, Tensile, Terms::stored>(p, slots, L, rate, E, zeta, q0, q1, pair_force, terms.data(), kBlock);
-    for (int c = 0; c < 12; ++c)
-      add_scaled(terms.data() + c * kBlock, q1 - q0, exponent[c], sums.v[kColumn[c]], sums.overflow);
+    touching += pair_rows<Model, Tensile, true>(p, slots, L, rate, E, zeta, q0, q1, pair_force, scale, &block);
+    for (int c = 0; c < 12; ++c) sums.v[kColumn[c]] += static_cast<FixedPoint>(block.v[c]) * scaled_unit(exponent[c]);
+    sums.overflow += static_cast<std::uint64_t>(block.over);  // a term out of range (or NaN): recomputed coarser
   }
   // Kinetic stress Σ m u ⊗ u, each grain's term rounded once.
   for (std::size_t i0 = 0; i0 < p.owned; i0 += kBlock) {
@@ -206,8 +176,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   }
   for (int c = 0; c < 6; ++c) sums.v[GrainSums::kKinetic + c] = kinetic[c].total();
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
-  touching += pair_rows<Model, Tensile, Terms::none>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force,
-                                                     nullptr, 0);
+  touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force);
   sums.contacts = touching;
   // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
   // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid

@@ -28,21 +28,18 @@ void add_fixed(const double* x, std::size_t n, FixedWords& sum) {
 }
 
 void add_scaled(const double* x, std::size_t n, int e, FixedPoint& sum, std::uint64_t& over) {
-  const double scale = std::ldexp(1.0, e), limit = std::ldexp(1.0, kScaledBits - e);
-  const FixedPoint unit = static_cast<FixedPoint>(1) << (kScaledMaxExponent - e);  // 2⁻ᵉ in quanta of 2⁻⁶⁴
+  const double scale = std::ldexp(1.0, e);
+  const FixedPoint unit = scaled_unit(e);
   for (std::size_t k0 = 0; k0 < n; k0 += 128) {  // ≤ 128 terms of ≤ 2⁵⁵ per 64-bit block sum
     const std::size_t k1 = std::min(n, k0 + 128);
-    std::int64_t block = 0;
-    double largest = 0.0;
-#pragma omp simd reduction(+ : block) reduction(max : largest)
+    std::int64_t block = 0, out = 0;
+#pragma omp simd reduction(+ : block, out)
     for (std::size_t k = k0; k < k1; ++k) {
-      const double a = std::abs(x[k]);
-      const double m = a < limit ? a : limit;  // a NaN clamps too (the comparison is false)
-      largest = largest > m ? largest : m;
-      block += static_cast<std::int64_t>(std::copysign(m, x[k]) * scale);  // exact product, truncated
+      const double t = scaled_term(x[k], scale);
+      out += std::abs(t) >= kScaledLimit;
+      block += static_cast<std::int64_t>(t);  // truncated
     }
-    if (largest >= limit) [[unlikely]]
-      for (std::size_t k = k0; k < k1; ++k) over += !(std::abs(x[k]) < limit);
+    over += static_cast<std::uint64_t>(out);
     sum += static_cast<FixedPoint>(block) * unit;
   }
 }

@@ -71,6 +71,17 @@ void add_fixed(const double* x, std::size_t n, FixedWords& sum);
 inline constexpr int kScaledBits = 55;
 inline constexpr int kScaledMinExponent = -7;  // 2^(55 + 7) = 2^62: the range of to_fixed
 inline constexpr int kScaledMaxExponent = 64;
+inline constexpr double kScaledLimit = static_cast<double>(std::int64_t{1} << kScaledBits);
 void add_scaled(const double* x, std::size_t n, int e, FixedPoint& sum, std::uint64_t& over);
+
+/// add_scaled's two steps, for kernels that sum their terms in their own loops (the DEM pair loop sums its 12
+/// columns this way, block by block, so its integers and counts are add_scaled's over the same columns). scaled_term: x · scale (scale = 2ᵉ, so the product is exact) clamped to ±kScaledLimit with
+/// its sign — a NaN clamps too (the comparison is false); the block sum adds its truncation to int64, and a term
+/// with |scaled_term| ≥ kScaledLimit is out of range. scaled_unit: one unit of such a block sum in quanta of 2⁻⁶⁴.
+[[gnu::always_inline]] inline double scaled_term(double x, double scale) {
+  const double y = x * scale, a = std::abs(y);
+  return std::copysign(a < kScaledLimit ? a : kScaledLimit, y);
+}
+inline FixedPoint scaled_unit(int e) { return static_cast<FixedPoint>(1) << (kScaledMaxExponent - e); }
 
 }  // namespace phistar::engine::dem

@@ -290,10 +290,10 @@ TEST(ContactForces, FccCrystalUnderPressure) {
   }
 }
 
-// The kernel sums each block of pairs' terms as integers in its loop and, when a term is beyond its group's range,
-// redoes the block through add_scaled, which counts. In an FCC crystal every touching pair has three stress terms
-// of magnitude ≈ f d / 2 (two diagonal, one off-diagonal; the others are exactly 0): at the finest stress quantum
-// each of them overflows, and the stiffness and viscosity sums — through the fallback now — are the in-loop ones.
+// The kernel sums each block of pairs' terms as integers in its loop and counts the terms beyond their group's
+// range. In an FCC crystal every touching pair has three stress terms of magnitude ≈ f d / 2 (two diagonal, one
+// off-diagonal; the others are exactly 0): at the finest stress quantum each of them is counted, and the other
+// groups' sums, at their own quanta, are those of the run without overflow (the groups do not mix).
 TEST(ContactForces, OutOfRangeTermsAreCountedAndTheOtherSumsUnchanged) {
   const double h = 1e-4;
   const HardSphereState fcc = place_fcc(binary_composition(500, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
