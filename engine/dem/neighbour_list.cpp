@@ -136,6 +136,33 @@ void NeighbourList::make_pairs(const DemParticles& p) {
   }
 }
 
+namespace {
+/// Builds s.block_grain, block_length and block_entry from s.offset and s.entry (see PairSlots).
+void block_entries(PairSlots& s, std::size_t owned) {
+  constexpr std::size_t G = PairSlots::kBlockGrains;
+  std::vector<std::uint32_t>& order = s.block_grain;
+  order.resize(owned);
+  for (std::size_t i = 0; i < owned; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+    return s.offset[x + 1] - s.offset[x] < s.offset[y + 1] - s.offset[y];
+  });
+  order.resize((owned + G - 1) / G * G, PairSlots::kNoGrain);
+  const auto zero = static_cast<std::uint32_t>(s.size());
+  s.block_length.clear(), s.block_entry.clear();
+  for (std::size_t g0 = 0; g0 < order.size(); g0 += G) {
+    std::size_t longest = 0;
+    for (std::size_t g = g0; g < g0 + G; ++g)
+      if (order[g] != PairSlots::kNoGrain) longest = std::max(longest, s.offset[order[g] + 1] - s.offset[order[g]]);
+    s.block_length.push_back(static_cast<std::uint32_t>(longest));
+    for (std::size_t j = 0; j < longest; ++j)
+      for (std::size_t g = g0; g < g0 + G; ++g) {
+        const bool has = order[g] != PairSlots::kNoGrain && s.offset[order[g]] + j < s.offset[order[g] + 1];
+        s.block_entry.push_back(has ? s.entry[s.offset[order[g]] + j] : zero);
+      }
+  }
+}
+}  // namespace
+
 void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
   constexpr std::uint32_t kNone = ~0u;
   active_.clear();
@@ -160,6 +187,7 @@ void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
     }
     active_.offset[i + 1] = active_.entry.size();
   }
+  block_entries(active_, p.owned);
   s_at_active_.assign(p.s.begin(), p.s.end());
   length_at_active_ = cell.length;
   ++activations_;
