@@ -81,12 +81,13 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
 }
 
 void PairSlots::clear() {
-  a.clear(), b.clear(), contact.clear(), root_mass.clear(), radius.clear();
+  a.clear(), b.clear(), a3.clear(), b3.clear(), contact.clear(), root_mass.clear(), radius.clear();
   owned_a = 0;
 }
 
 void PairSlots::push(const PairSlots& from, std::size_t q) {
   a.push_back(from.a[q]), b.push_back(from.b[q]);
+  a3.push_back(3 * from.a[q]), b3.push_back(3 * from.b[q]);  // < 2^32: make_pairs caps a rank's grains
   contact.push_back(from.contact[q]), root_mass.push_back(from.root_mass[q]), radius.push_back(from.radius[q]);
 }
 
@@ -128,6 +129,7 @@ void NeighbourList::make_pairs(const DemParticles& p) {
   s.a.insert(s.a.end(), ghost_a.begin(), ghost_a.end());
   s.b.insert(s.b.end(), ghost_b.begin(), ghost_b.end());
   if (s.a.size() >= kSideB) throw std::length_error("neighbour list: more than 2^31 pairs on one rank");
+  if (3 * p.size() > 0xffffffffu) throw std::length_error("neighbour list: more than 2^32/3 grains on one rank");
   const std::size_t n = s.a.size();
   s.contact.resize(n), s.root_mass.resize(n), s.radius.resize(n);
   for (std::size_t q = 0; q < n; ++q) {

@@ -35,6 +35,7 @@ namespace phistar::engine::dem {
 struct PairSlots {
   static constexpr std::uint32_t kSideB = 1u << 31;
   std::vector<std::uint32_t> a, b;
+  std::vector<std::uint32_t> a3, b3;  ///< 3a, 3b: offsets into the flat coordinate arrays (push() fills them)
   std::vector<double> contact, root_mass, radius;
   std::size_t owned_a = 0;
   std::vector<std::size_t> offset;
