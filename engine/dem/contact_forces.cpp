@@ -85,8 +85,6 @@ template <ContactModel Model, bool Tensile, bool Sums>
 std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3& L, const Vec3& rate, double E,
                       double zeta, std::size_t q0, std::size_t q1, std::vector<Force4>& pair_force,
                       const double* scale = nullptr, BlockSums* block = nullptr) {
-  const std::uint32_t* A = slots.a.data();
-  const std::uint32_t* B = slots.b.data();
   const std::uint32_t* A3 = slots.a3.data();
   const std::uint32_t* B3 = slots.b3.data();
   const double* contact = slots.contact.data();
@@ -95,7 +93,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
   const double* s = p.s.data()->data();
   const double* u = p.u.data()->data();
   double* out_f = pair_force.data()->data();
-  const auto owned = static_cast<std::uint32_t>(p.owned);
+  const auto owned3 = static_cast<std::uint32_t>(3 * p.owned);
   std::size_t touching = 0;
   // Sums: add_scaled's steps on each term (scaled_term, truncation), so the same integers.
   const double s0 = scale ? scale[0] : 0.0, s1 = scale ? scale[1] : 0.0, s2 = scale ? scale[2] : 0.0;
@@ -115,7 +113,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
                        {u[b], u[b + 1], u[b + 2]}, contact[q], root_mass[q], radius[q]};
     PairResult r;
     pair_kernel<Model, Tensile>(in, L, rate, E, zeta, r);
-    touching += static_cast<std::size_t>(r.touching) * ((A[q] < owned) + (B[q] < owned));
+    touching += static_cast<std::size_t>(r.touching) * ((a < owned3) + (b < owned3));
     out_f[4 * q] = r.fn[0], out_f[4 * q + 1] = r.fn[1], out_f[4 * q + 2] = r.fn[2], out_f[4 * q + 3] = 0.0;
     if constexpr (Sums) {
       // Written out (a loop here would stop the vectoriser); no references to the sums either, or the loop stays scalar.
