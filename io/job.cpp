@@ -240,6 +240,8 @@ void read_agitation(const toml::table& root, Job& job) {
   const auto phi = s.number("phi", 0.0, kFccMax, true, true, "final packing fraction Φ1 of the growth");
   const auto rate = s.number("growth_rate", 0.0, 10.0, true, false, "γ = (d d_min/dt) / sqrt(kT/m_min)");
   const auto ncoll = s.number("collisions_per_grain", 0.0, 1e9, true, false, "collisions / N");
+  const auto guess = s.number("growth_constant", 0.0, 1e3, true, false,
+                              "first guess of c = γ · collisions_per_grain, where the rate search starts");
   const auto tol = s.number("target_tolerance", 0.0, 1.0, true, true, "relative tolerance on the collision target");
   const auto iters = s.integer("max_iterations", 1, 50, "growth runs allowed to hit the collision target");
   const auto skin = s.number("skin", 0.0, 5.0, true, false, "neighbour-shell thickness in smallest diameters");
@@ -256,6 +258,7 @@ void read_agitation(const toml::table& root, Job& job) {
   if (ag.mode == engine::AgitationMode::mix) {
     if (phi) s.fail("phi", s.take("phi"), "mixing runs at the placement's packing fraction; remove phi or use mode = \"grow\"");
     if (rate) s.fail("growth_rate", s.take("growth_rate"), "only meaningful with mode = \"grow\"");
+    if (guess) s.fail("growth_constant", s.take("growth_constant"), "only meaningful with mode = \"grow\"");
     if (!ncoll) s.fail("collisions_per_grain", nullptr, "required with mode = \"mix\": the length of the mixing run");
     ag.collisions_per_grain = *ncoll;
     return;
@@ -268,8 +271,12 @@ void read_agitation(const toml::table& root, Job& job) {
     s.fail("collisions_per_grain", s.take("collisions_per_grain"),
            "give growth_rate or collisions_per_grain (a target for choosing the rate), not both");
   if (!rate && !ncoll) s.fail("growth_rate", nullptr, "give growth_rate, or collisions_per_grain as a target");
+  if (guess && !ncoll)
+    s.fail("growth_constant", s.take("growth_constant"),
+           "guides the search for a rate that hits collisions_per_grain; with a fixed growth_rate there is none");
   if (rate) ag.growth_rate = *rate;
   if (ncoll) ag.collisions_per_grain = *ncoll;
+  if (guess) ag.growth_constant = *guess;
 }
 
 void read_dem(const toml::table& root, Job& job) {
@@ -594,6 +601,7 @@ engine::SeedSpec Job::seed_spec(std::uint64_t sample) const {
   s.collisions_per_grain = agitation.collisions_per_grain;
   s.target_tolerance = agitation.target_tolerance;
   s.max_iterations = static_cast<int>(agitation.max_iterations);
+  s.first_guess_c = agitation.growth_constant;
   s.edmd.skin = agitation.skin;
   s.edmd.dilute_skin = agitation.dilute_skin;
   s.edmd.temperature_tolerance = agitation.temperature_tolerance;
@@ -627,6 +635,8 @@ std::string Job::to_toml() const {
     if (agitation.growth_rate > 0.0) ag.insert("growth_rate", agitation.growth_rate);
   }
   if (agitation.collisions_per_grain > 0.0) ag.insert("collisions_per_grain", agitation.collisions_per_grain);
+  if (agitation.mode == engine::AgitationMode::grow && agitation.growth_rate == 0.0)
+    ag.insert("growth_constant", agitation.growth_constant);
   ag.insert("target_tolerance", agitation.target_tolerance);
   ag.insert("max_iterations", agitation.max_iterations);
   ag.insert("skin", agitation.skin);

@@ -38,6 +38,7 @@ struct AgitationSection {
   double phi = 0.0;                    ///< grow: Φ1 (required)
   double growth_rate = 0.0;            ///< grow: γ (0 = chosen from collisions_per_grain)
   double collisions_per_grain = 0.0;   ///< mix: length; grow: target when growth_rate is not given
+  double growth_constant = engine::SeedSpec{}.first_guess_c;  ///< grow with a target: first γ = this / target
   double target_tolerance = engine::SeedSpec{}.target_tolerance;
   std::int64_t max_iterations = engine::SeedSpec{}.max_iterations;
   double skin = engine::EdmdOptions{}.skin;

@@ -33,6 +33,8 @@ struct SeedSpec {
   double collisions_per_grain = 0.0;   ///< mix: run length; grow with γ = 0: the target
   double target_tolerance = 0.05;      ///< relative tolerance on the collision target
   int max_iterations = 6;
+  /// The search's first γ is first_guess_c / collisions_per_grain: c = γ · n_coll is nearly a constant of the
+  /// composition, Φ1 and target (within a series of samples to ≈ 1 %; 2.5–6.4 over the paper's series).
   double first_guess_c = 5.0;
   EdmdOptions edmd;
 };

@@ -56,6 +56,23 @@ TEST(Seeding, HitsCollisionTarget) {
   EXPECT_LE(r.iterations, spec.max_iterations);
 }
 
+TEST(Seeding, GrowthConstantStartsTheSearchWhereItEnded) {
+  // c = γ · target from a finished search as the first guess: its first run is the kept run of that search.
+  SeedSpec spec = small_binary();
+  spec.growth_rate = 0.0;
+  spec.collisions_per_grain = 300;
+  spec.first_guess_c = 12.0;  // far off (γ 0.04): the search needs more than one run
+  const SeedReport searched = run_seeding(spec);
+  ASSERT_GT(searched.iterations, 1);
+  spec.first_guess_c = searched.growth_rate * spec.collisions_per_grain;
+  const SeedReport direct = run_seeding(spec);
+  EXPECT_EQ(direct.iterations, 1);
+  EXPECT_EQ(direct.growth_rate, searched.growth_rate);
+  EXPECT_EQ(direct.collisions_per_particle, searched.collisions_per_particle);
+  ASSERT_EQ(direct.state.size(), searched.state.size());
+  for (std::size_t i = 0; i < direct.state.size(); ++i) ASSERT_EQ(direct.state.position[i], searched.state.position[i]);
+}
+
 TEST(Seeding, MixingAtFixedPhi) {
   SeedSpec spec;
   spec.composition = binary_composition(500, 3.0, 0.0);
