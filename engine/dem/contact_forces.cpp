@@ -140,7 +140,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
 
 template <ContactModel Model, bool Tensile>
 GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
-                 const SumScales& scales, std::vector<Force4>& pair_force, std::vector<double>& terms) {
+                 const SumScales& scales, std::vector<Force4>& pair_force) {
   GrainSums sums;
   const Vec3 L = cell.length, rate = cell.strain_rate;
   const double E = law.stiffness, zeta = law.damping_ratio;
@@ -156,8 +156,6 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   const int exponent[12] = {scales.stress,    scales.stress,    scales.stress,    scales.stress,
                             scales.stress,    scales.stress,    scales.stiffness, scales.stiffness,
                             scales.stiffness, scales.viscosity, scales.viscosity, scales.viscosity};
-  FixedWords kinetic[6];  // the per-grain columns: to_fixed's quantum
-  if (terms.size() < 6 * kBlock) terms.resize(6 * kBlock);
   const std::size_t owned_pairs = slots.owned_a;
   const double scale[3] = {std::ldexp(1.0, scales.stress), std::ldexp(1.0, scales.stiffness),
                            std::ldexp(1.0, scales.viscosity)};
@@ -168,19 +166,31 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
     for (int c = 0; c < 12; ++c) sums.v[kColumn[c]] += static_cast<FixedPoint>(block.v[c]) * scaled_unit(exponent[c]);
     sums.overflow += static_cast<std::uint64_t>(block.over);  // a term out of range (or NaN): recomputed coarser
   }
-  // Kinetic stress Σ m u ⊗ u, each grain's term rounded once.
+  // Kinetic stress Σ m u ⊗ u, each grain's term truncated to the kinetic group's quantum as the pair terms are.
+  const double kinetic_scale = std::ldexp(1.0, scales.kinetic);
+  const FixedPoint kinetic_unit = scaled_unit(scales.kinetic);
   for (std::size_t i0 = 0; i0 < p.owned; i0 += kBlock) {
-    const std::size_t n = std::min(p.owned - i0, kBlock);
-    double* k = terms.data();
-    for (std::size_t j = 0; j < n; ++j) {
-      const double m = p.mass[i0 + j];
-      const Vec3& u = p.u[i0 + j];
-      k[j] = m * u[0] * u[0], k[kBlock + j] = m * u[1] * u[1], k[2 * kBlock + j] = m * u[2] * u[2];
-      k[3 * kBlock + j] = m * u[0] * u[1], k[4 * kBlock + j] = m * u[0] * u[2], k[5 * kBlock + j] = m * u[1] * u[2];
+    const std::size_t i1 = std::min(p.owned, i0 + kBlock);
+    const double* m = p.mass.data();
+    const double* u = p.u.data()->data();
+    constexpr double limit = kScaledLimit;
+    std::int64_t k0 = 0, k1 = 0, k2 = 0, k3 = 0, k4 = 0, k5 = 0, over = 0;
+#pragma omp simd reduction(+ : k0, k1, k2, k3, k4, k5, over)
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double x = u[3 * i], y = u[3 * i + 1], z = u[3 * i + 2];
+      const double c0 = scaled_term(m[i] * x * x, kinetic_scale), c1 = scaled_term(m[i] * y * y, kinetic_scale);
+      const double c2 = scaled_term(m[i] * z * z, kinetic_scale), c3 = scaled_term(m[i] * x * y, kinetic_scale);
+      const double c4 = scaled_term(m[i] * x * z, kinetic_scale), c5 = scaled_term(m[i] * y * z, kinetic_scale);
+      over += (std::abs(c0) >= limit) + (std::abs(c1) >= limit) + (std::abs(c2) >= limit) + (std::abs(c3) >= limit) +
+              (std::abs(c4) >= limit) + (std::abs(c5) >= limit);
+      k0 += static_cast<std::int64_t>(c0), k1 += static_cast<std::int64_t>(c1);
+      k2 += static_cast<std::int64_t>(c2), k3 += static_cast<std::int64_t>(c3);
+      k4 += static_cast<std::int64_t>(c4), k5 += static_cast<std::int64_t>(c5);
     }
-    for (int c = 0; c < 6; ++c) add_fixed(k + c * kBlock, n, kinetic[c]);
+    const std::int64_t block[6] = {k0, k1, k2, k3, k4, k5};
+    for (int c = 0; c < 6; ++c) sums.v[GrainSums::kKinetic + c] += static_cast<FixedPoint>(block[c]) * kinetic_unit;
+    sums.overflow += static_cast<std::uint64_t>(over);
   }
-  for (int c = 0; c < 6; ++c) sums.v[GrainSums::kKinetic + c] = kinetic[c].total();
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
   touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force);
   sums.contacts = touching;
@@ -238,12 +248,11 @@ GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, cons
                                  const ContactLaw& law, const SumScales& scales) {
   // Per-pair scratch, kept between calls (one thread per rank).
   static thread_local std::vector<Force4> pair_force;
-  static thread_local std::vector<double> terms;
   if (law.model == ContactModel::linear)
-    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force, terms)
-                               : forces<ContactModel::linear, false>(p, cell, list, law, scales, pair_force, terms);
-  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, scales, pair_force, terms)
-                             : forces<ContactModel::hertz, false>(p, cell, list, law, scales, pair_force, terms);
+    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force)
+                               : forces<ContactModel::linear, false>(p, cell, list, law, scales, pair_force);
+  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, scales, pair_force)
+                             : forces<ContactModel::hertz, false>(p, cell, list, law, scales, pair_force);
 }
 
 namespace {
@@ -256,13 +265,13 @@ int exponent_for(const std::array<FixedPoint, GrainSums::kSize>& v, int at) {
 
 SumScales SumScales::from(const GrainSums& previous) {
   return {exponent_for(previous.v, GrainSums::kStress), exponent_for(previous.v, GrainSums::kStiffness),
-          exponent_for(previous.v, GrainSums::kViscosity)};
+          exponent_for(previous.v, GrainSums::kViscosity), exponent_for(previous.v, GrainSums::kKinetic)};
 }
 
 bool SumScales::coarsen() {
-  if (std::min({stress, stiffness, viscosity}) <= kScaledMinExponent) return false;
+  if (std::min({stress, stiffness, viscosity, kinetic}) <= kScaledMinExponent) return false;
   stress = std::max(kScaledMinExponent, stress - 16), stiffness = std::max(kScaledMinExponent, stiffness - 16);
-  viscosity = std::max(kScaledMinExponent, viscosity - 16);
+  viscosity = std::max(kScaledMinExponent, viscosity - 16), kinetic = std::max(kScaledMinExponent, kinetic - 16);
   return true;
 }
 

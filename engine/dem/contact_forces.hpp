@@ -37,7 +37,7 @@ struct GrainSums {
   static constexpr int kStress = 0, kStiffness = 6, kKinetic = 9, kViscosity = 15, kSize = 18;
   std::array<FixedPoint, kSize> v{};
   std::size_t contacts = 0;  ///< touching pairs seen from this rank's owned grains (each pair from both sides)
-  /// Pair terms beyond their group's range (SumScales): the sums are then wrong and must be recomputed coarser.
+  /// Terms beyond their group's range (SumScales): the sums are then wrong and must be recomputed coarser.
   std::uint64_t overflow = 0;
   Eigen::Matrix3d stress(double volume) const;   ///< contact + kinetic
   Eigen::Matrix3d kinetic(double volume) const;
@@ -46,10 +46,10 @@ struct GrainSums {
   Eigen::Vector3d viscosity(double volume) const;
 };
 
-/// Quanta 2⁻ᵉ of the per-pair columns (add_scaled), one exponent per group: stress [0, 6), affine stiffness
-/// [6, 9), affine viscosity [15, 18). The kinetic columns are per grain and keep to_fixed's 2⁻⁶³.
+/// Quanta 2⁻ᵉ of the columns (add_scaled), one exponent per group: stress [0, 6), affine stiffness [6, 9),
+/// kinetic [9, 15) (one term per grain), affine viscosity [15, 18).
 struct SumScales {
-  int stress = 40, stiffness = 40, viscosity = 40;
+  int stress = 40, stiffness = 40, viscosity = 40, kinetic = 40;
   /// From the previous step's totals R of each group (the same on every rank, and saved in a checkpoint): a term
   /// may reach 2⁸ R (a term is at most its group's total but for tensile dashpots and off-diagonal stresses), so
   /// e = 46 − ⌊log₂ R⌋, within [kScaledMinExponent, kScaledMaxExponent]; resolution 2⁻⁴⁶ R or finer per term.

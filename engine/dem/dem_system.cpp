@@ -187,10 +187,10 @@ void DemSystem::step() {
     const double c0 = cell_.strain_rate[0] + drag, c1 = cell_.strain_rate[1] + drag, c2 = cell_.strain_rate[2] + drag;
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
-      const double mi = m[i];
-      u[3 * i] += half * (f[3 * i] / mi - c0 * u[3 * i]);
-      u[3 * i + 1] += half * (f[3 * i + 1] / mi - c1 * u[3 * i + 1]);
-      u[3 * i + 2] += half * (f[3 * i + 2] / mi - c2 * u[3 * i + 2]);
+      const double inv_m = 1.0 / m[i];  // one division per grain, not three
+      u[3 * i] += half * (f[3 * i] * inv_m - c0 * u[3 * i]);
+      u[3 * i + 1] += half * (f[3 * i + 1] * inv_m - c1 * u[3 * i + 1]);
+      u[3 * i + 2] += half * (f[3 * i + 2] * inv_m - c2 * u[3 * i + 2]);
     }
   };
   kick();
@@ -198,12 +198,13 @@ void DemSystem::step() {
     const std::size_t n = p_.owned;
     double* s = p_.s.data()->data();
     const double* u = p_.u.data()->data();
-    const double L0 = cell_.length[0], L1 = cell_.length[1], L2 = cell_.length[2], dt = dt_;
+    // Δs = u Δt / L: Δt / L once per step and axis, no division per grain.
+    const double k0 = dt_ / cell_.length[0], k1 = dt_ / cell_.length[1], k2 = dt_ / cell_.length[2];
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
-      s[3 * i] = PeriodicCell::wrap(s[3 * i] + dt * u[3 * i] / L0);
-      s[3 * i + 1] = PeriodicCell::wrap(s[3 * i + 1] + dt * u[3 * i + 1] / L1);
-      s[3 * i + 2] = PeriodicCell::wrap(s[3 * i + 2] + dt * u[3 * i + 2] / L2);
+      s[3 * i] = PeriodicCell::wrap(s[3 * i] + u[3 * i] * k0);
+      s[3 * i + 1] = PeriodicCell::wrap(s[3 * i + 1] + u[3 * i + 1] * k1);
+      s[3 * i + 2] = PeriodicCell::wrap(s[3 * i + 2] + u[3 * i + 2] * k2);
     }
   }
   for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /// Exact, order-independent sums of doubles for the global quantities that feed back into the dynamics (stress,
-/// affine stiffness, kinetic energy). to_fixed / add_fixed: each term is first rounded to a fixed quantum of 2⁻⁶³ (its integer part
+/// affine stiffness, kinetic energy). to_fixed: each term is first rounded to a fixed quantum of 2⁻⁶³ (its integer part
 /// and its fraction truncated at 2⁻⁶³, both exact operations but the one truncation) and then added as a 128-bit
 /// integer. Integer addition is associative, so any split of the grains over ranks and any reduction tree gives
 /// the same bits — the heart of decomposition-independent trajectories (DESIGN.md §4).
@@ -43,23 +43,6 @@ inline FixedPoint to_fixed(double x) {
 }
 
 inline double from_fixed(FixedPoint v) { return static_cast<double>(v) / kFixedScale; }
-
-/// A running sum of to_fixed(term) in three 64-bit words (integer part; high and low halves of the fraction):
-/// the same integer as adding each to_fixed into a FixedPoint, but a column of terms is added by a vector loop
-/// (add_fixed) instead of one scalar 128-bit conversion and addition per term. Exact while fewer than 2³² terms
-/// are added and the sum is in range.
-struct FixedWords {
-  std::uint64_t high = 0, mid = 0, low = 0;  // unsigned: wrapping adds, exact modulo 2^64
-  /// 2⁶⁴ Σh + 2 (2³² Σmid + Σlow), h and l = 2³² mid + low the two parts of each term's to_fixed.
-  FixedPoint total() const {
-    const auto h = static_cast<FixedPoint>(static_cast<std::int64_t>(high));
-    const auto m = static_cast<FixedPoint>(static_cast<std::int64_t>(mid));
-    return h * (static_cast<FixedPoint>(1) << 64) + 2 * (m * (static_cast<FixedPoint>(1) << 32) + static_cast<FixedPoint>(low));
-  }
-};
-
-/// Adds to_fixed(x[k]) for k < n to `sum` (throws like to_fixed on a term out of range).
-void add_fixed(const double* x, std::size_t n, FixedWords& sum);
 
 /// A coarser exact sum for columns whose scale is known beforehand (the per-pair terms of the DEM kernel): each
 /// term is truncated to the quantum 2⁻ᵉ (one conversion to a 64-bit integer instead of two), the integers are

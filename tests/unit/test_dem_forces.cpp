@@ -31,31 +31,6 @@ HardSphereState dense_binary() {
 }
 }  // namespace
 
-// add_fixed (three 64-bit words, vector loop) must give the very integer of adding each to_fixed into a 128-bit
-// sum — whatever the signs, magnitudes (1e−19 … 1e15) and count, in any order of the columns' blocks.
-TEST(ExactSum, WordSumsAreTheSumsOfToFixed) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-19.0, 15.0);
-  for (std::size_t n : {1u, 7u, 512u, 5000u}) {
-    std::vector<double> x(n);
-    for (double& v : x) v = unit(rng) * std::pow(10.0, exponent(rng));
-    x[0] = -0.0;
-    FixedPoint reference = 0;
-    for (double v : x) reference += to_fixed(v);
-    FixedWords words, reversed;
-    for (std::size_t k0 = 0; k0 < n; k0 += 512) add_fixed(x.data() + k0, std::min<std::size_t>(512, n - k0), words);
-    std::vector<double> back(x.rbegin(), x.rend());
-    add_fixed(back.data(), n, reversed);
-    EXPECT_TRUE(words.total() == reference) << "n = " << n;
-    EXPECT_TRUE(reversed.total() == reference) << "n = " << n;
-  }
-  std::vector<double> bad = {1.0, std::nan(""), 2.0};
-  FixedWords w;
-  EXPECT_THROW(add_fixed(bad.data(), bad.size(), w), std::overflow_error);
-  bad[1] = 1e19;
-  EXPECT_THROW(add_fixed(bad.data(), bad.size(), w), std::overflow_error);
-}
-
 // add_scaled (one conversion per term at the quantum 2⁻ᵉ) must give the integer Σ trunc(x·2ᵉ) · 2⁶⁴⁻ᵉ — whatever
 // the order, the split into calls and the count — for quanta from 2⁷ to 2⁻⁶⁴; terms beyond 2⁵⁵ quanta (or NaN)
 // are counted, not summed silently. SumScales leaves 2⁸ × the previous total of headroom.
@@ -294,6 +269,43 @@ TEST(ContactForces, FccCrystalUnderPressure) {
 // range. In an FCC crystal every touching pair has three stress terms of magnitude ≈ f d / 2 (two diagonal, one
 // off-diagonal; the others are exactly 0): at the finest stress quantum each of them is counted, and the other
 // groups' sums, at their own quanta, are those of the run without overflow (the groups do not mix).
+// The kinetic stress Σ m u⊗u: each grain's term truncated to the kinetic group's quantum, the very integer
+// add_scaled gives for the same column; at a quantum too fine for the terms, every term is counted and the
+// contact sums are those of the run in range.
+TEST(ContactForces, KineticSumsAreScaledSumsAndTheirOverflowIsCounted) {
+  const HardSphereState fcc = place_fcc(binary_composition(500, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
+  PeriodicCell cell;
+  DemParticles p = particles_from(fcc, cell);
+  for (double& L : cell.length) L *= (1.0 - 1e-4);
+  for (double& r : p.radius) r = 0.5;
+  for (std::size_t i = 0; i < p.owned; ++i)
+    for (int a = 0; a < 3; ++a) p.u[i][a] = std::sin(1.0 + 3.0 * static_cast<double>(i) + 2.0 * a);
+  NeighbourList list(0.2);
+  list.build(p, cell);
+  const ContactLaw law{ContactModel::linear, 1e4, 1.0};
+  const SumScales fitted = SumScales::from(compute_contact_forces(p, cell, list, law));
+  const GrainSums in_range = compute_contact_forces(p, cell, list, law, fitted);
+  ASSERT_EQ(in_range.overflow, 0u);
+  const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  std::uint64_t beyond = 0;  // terms of at least 2⁵⁵ quanta of 2⁻⁶⁴: |m u_a u_b| ≥ 2⁻⁹
+  for (int c = 0; c < 6; ++c) {
+    std::vector<double> column;
+    for (std::size_t i = 0; i < p.owned; ++i) column.push_back(p.mass[i] * p.u[i][ab[c][0]] * p.u[i][ab[c][1]]);
+    for (double x : column) beyond += std::abs(x) >= std::ldexp(1.0, -9);
+    FixedPoint reference = 0;
+    std::uint64_t over = 0;
+    add_scaled(column.data(), column.size(), fitted.kinetic, reference, over);
+    EXPECT_EQ(over, 0u);
+    EXPECT_TRUE(in_range.v[GrainSums::kKinetic + c] == reference) << c;
+  }
+  SumScales fine = fitted;
+  fine.kinetic = kScaledMaxExponent;  // m u² ~ 1 at 2⁶⁴ quanta ≫ 2⁵⁵
+  const GrainSums counted = compute_contact_forces(p, cell, list, law, fine);
+  EXPECT_GT(beyond, 5u * p.owned);
+  EXPECT_EQ(counted.overflow, beyond);
+  for (int c = 0; c < 6; ++c) EXPECT_TRUE(counted.v[GrainSums::kStress + c] == in_range.v[GrainSums::kStress + c]) << c;
+}
+
 TEST(ContactForces, OutOfRangeTermsAreCountedAndTheOtherSumsUnchanged) {
   const double h = 1e-4;
   const HardSphereState fcc = place_fcc(binary_composition(500, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
