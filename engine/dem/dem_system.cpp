@@ -279,6 +279,7 @@ EquilibriumCheck DemSystem::check() {
     set_stage(std::min(final_level_, stages_.back().level * options_.continuation_factor));
     c.equilibrated = false;
   }
+  last_check_ = c, checked_ = true;
   return c;
 }
 
@@ -326,24 +327,23 @@ std::vector<ContactRecord> DemSystem::contacts() {
   return out;
 }
 
-EquilibriumCheck DemSystem::run_to_equilibrium(std::uint64_t max_steps) {
-  EquilibriumCheck c = check();
-  while (!c.equilibrated && steps_ < max_steps) {
-    const double next = time_ + 0.5;
-    while (time_ < next && steps_ < max_steps) observed_step();
-    c = check();
+template <typename GoOn>
+EquilibriumCheck DemSystem::run_while(GoOn go_on) {
+  if (!checked_ && steps_ == 0) check();  // the grid's first point, t = 0
+  while (!last_check_.equilibrated && go_on()) {
+    const double next = kCheckInterval * (std::floor(time_ / kCheckInterval) + 1.0);
+    while (time_ < next && go_on()) observed_step();
+    if (time_ >= next) check();
   }
-  return c;
+  return last_check_;
+}
+
+EquilibriumCheck DemSystem::run_to_equilibrium(std::uint64_t max_steps) {
+  return run_while([&] { return steps_ < max_steps; });
 }
 
 EquilibriumCheck DemSystem::run_until(double until) {
-  EquilibriumCheck c = check();
-  while (!c.equilibrated && time_ < until) {
-    const double next = std::min(time_ + 0.5, until);
-    while (time_ < next) observed_step();
-    c = check();
-  }
-  return c;
+  return run_while([&] { return time_ < until; });
 }
 
 }  // namespace phistar::engine::dem

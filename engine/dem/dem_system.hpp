@@ -162,11 +162,16 @@ class DemSystem {
   /// One velocity-Verlet step of grains and cell.
   void step();
   /// Evaluates the equilibrium criteria on the current state (finds rattlers: grains with < 4 force-carrying
-  /// contacts, removed iteratively).
+  /// contacts, removed iteratively). Part of the dynamics: it records Φ for the drift criterion and may switch on
+  /// the settling drag or the next stiffness stage.
   EquilibriumCheck check();
-  /// Steps until check() passes (tested every 0.5 τ) or max_steps; returns the last check.
+  /// Checks are made at the first step at or after each multiple of kCheckInterval on the clock (and at step 0): a
+  /// grid of absolute times, so that the trajectory does not depend on how a caller splits a run into
+  /// run_until calls (progress intervals) or on where a restart resumes.
+  static constexpr double kCheckInterval = 0.5;
+  /// Steps until a check passes or max_steps; returns the last check (the state at the last grid time).
   EquilibriumCheck run_to_equilibrium(std::uint64_t max_steps);
-  /// The same, stopping at time `until` (τ) instead.
+  /// The same, stopping at time `until` (τ) instead: `until` need not be a grid time.
   EquilibriumCheck run_until(double until);
 
   /// Every touching pair whose lower-gid grain this rank owns, once, in (a, b) gid order, with its normal force
@@ -236,6 +241,11 @@ class DemSystem {
   std::size_t grains_ = 0;
   bool cell_fixed_ = false;
   double settled_since_ = -1.0;  ///< DemOptions::settle_damping: when it switched on (−1: not yet)
+  EquilibriumCheck last_check_;  ///< the last check() (none yet: not equilibrated)
+  bool checked_ = false;         ///< whether check() ran in this object (a restored system resumes without one)
+  /// The runs' common loop: steps to each grid time and checks there, until `go_on` says stop or a check passes.
+  template <typename GoOn>
+  EquilibriumCheck run_while(GoOn go_on);
   double final_level_ = 0.0;     ///< the law's κ: the last stage of the continuation
   double m_min_ = 1.0, r_min_ = 0.5;  ///< of the smallest grains: the time step's contact duration
   std::vector<StiffnessStage> stages_;

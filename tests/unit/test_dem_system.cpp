@@ -192,3 +192,27 @@ TEST(DemSystem, TheActiveSkinChangesNoBitOfTheTrajectory) {
     EXPECT_THROW(DemSystem(seed, o), std::invalid_argument) << bad;
   }
 }
+
+TEST(DemSystem, HowARunIsSplitChangesNoBitOfTheTrajectory) {
+  // The checks (Φ history, the settling drag's start, the end of the run) sit on a grid of absolute times, so a
+  // run in one call and the same run in calls of odd lengths (progress intervals, restarts) are the same bits.
+  SeedSpec spec;
+  spec.composition = binary_composition(300, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
+  const HardSphereState seed = run_seeding(spec).state;
+  DemOptions options;
+  options.phi_drift_window = 2.0, options.settle_drift = 1e-3;  // the drag switches on within the run
+  DemSystem whole(seed, options), split(seed, options);
+  whole.check(), split.check();  // step 0, as `phistar run` does
+  const EquilibriumCheck a = whole.run_until(30.0);
+  EquilibriumCheck b;
+  for (double t = 0.7; split.time() < 30.0; t += 1.3) b = split.run_until(std::min(t, 30.0));
+  ASSERT_GE(whole.settled_since(), 0.0) << "the drag never switched on";
+  EXPECT_EQ(whole.settled_since(), split.settled_since());
+  EXPECT_EQ(whole.steps(), split.steps());
+  EXPECT_EQ(a.equilibrated, b.equilibrated);
+  EXPECT_EQ(a.max_force, b.max_force);
+  EXPECT_TRUE(whole.particles().s == split.particles().s);
+  EXPECT_TRUE(whole.particles().u == split.particles().u);
+  EXPECT_EQ(whole.cell().length, split.cell().length);
+}
