@@ -16,8 +16,8 @@ per_sample=${3:-1}
 shift $(( $# < 3 ? $# : 3 ))
 codes=("$@")
 # Longest samples first, so that the queue ends on short ones. Mean seconds per sample on one core
-# (bench/RESULTS.md, 2026-12-13 "Scaled one-word exact sums"): A00 180, A01 123, B20 63, B10 75, B21 64, B11 51,
-# C00 20, C11 21, C01 20, C10 14, C20 19, D21 7.8, D20 6.5, D10 6.4, E20 2.7.
+# (bench/RESULTS.md, 2026-12-13 "sixth session"): A00 216, A01 93, B20 49, B10 30, B21 58, B11 39,
+# C00 16, C11 18, C01 14, C10 10, C20 13, D21 4.9, D20 6.4, D10 5.3, E20 2.4.
 [ ${#codes[@]} -gt 0 ] || codes=(A00 A01 B20 B10 B21 B11 C00 C11 C01 C10 C20 D21 D20 D10 E20)
 phistar=${PHISTAR:-$root/build/app/phistar}
 [ -x "$phistar" ] || { echo "$0: no phistar executable at $phistar (build first, or set PHISTAR)" >&2; exit 2; }
