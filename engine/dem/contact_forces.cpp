@@ -169,11 +169,11 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   // Kinetic stress Σ m u ⊗ u, each grain's term truncated to the kinetic group's quantum as the pair terms are.
   const double kinetic_scale = std::ldexp(1.0, scales.kinetic);
   const FixedPoint kinetic_unit = scaled_unit(scales.kinetic);
+  const double* m = p.mass.data();
+  const double* u = p.u.data()->data();
+  constexpr double limit = kScaledLimit;
   for (std::size_t i0 = 0; i0 < p.owned; i0 += kBlock) {
     const std::size_t i1 = std::min(p.owned, i0 + kBlock);
-    const double* m = p.mass.data();
-    const double* u = p.u.data()->data();
-    constexpr double limit = kScaledLimit;
     std::int64_t k0 = 0, k1 = 0, k2 = 0, k3 = 0, k4 = 0, k5 = 0, over = 0;
 #pragma omp simd reduction(+ : k0, k1, k2, k3, k4, k5, over)
     for (std::size_t i = i0; i < i1; ++i) {

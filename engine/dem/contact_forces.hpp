@@ -64,7 +64,7 @@ double pair_force(const DemParticles& p, const PeriodicCell& cell, const Contact
                   std::uint32_t j);
 
 /// Overwrites p.force for the owned grains and returns this rank's sums (contacts, stiffness and kinetic terms),
-/// the per-pair columns at the quanta of `scales` (the default, 2⁻⁴⁰, holds terms below 2¹⁵; check `overflow`).
+/// every column at its group's quantum in `scales` (the default, 2⁻⁴⁰, holds terms below 2¹⁵; check `overflow`).
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                  const ContactLaw& law, const SumScales& scales = {});
 

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
-/// Exact, order-independent sums of doubles for the global quantities that feed back into the dynamics (stress,
-/// affine stiffness, kinetic energy). to_fixed: each term is first rounded to a fixed quantum of 2⁻⁶³ (its integer part
-/// and its fraction truncated at 2⁻⁶³, both exact operations but the one truncation) and then added as a 128-bit
-/// integer. Integer addition is associative, so any split of the grains over ranks and any reduction tree gives
-/// the same bits — the heart of decomposition-independent trajectories (DESIGN.md §4).
-/// Range: |term|, |sum| < 2⁶³ ≈ 9.2e18; resolution 1.1e−19 (absolute). Two hardware conversions per term (the
-/// compiler's generic double → __int128 conversion is a library call that cost 30 % of a DEM step). A term that is not finite or is out of range
-/// throws instead of wrapping silently, so a NaN or an exploding overlap stops the run.
+/// Exact, order-independent sums of doubles for the global quantities: the ones that feed back into the dynamics
+/// (stress, affine stiffness and viscosity, kinetic stress) by add_scaled's steps below, the check's and the
+/// statistics' by to_fixed: each term is first rounded to a fixed quantum of 2⁻⁶³ (its integer part and its
+/// fraction truncated at 2⁻⁶³, both exact operations but the one truncation) and then added as a 128-bit integer.
+/// Integer addition is associative, so any split of the grains over ranks and any reduction tree gives the same
+/// bits — the heart of decomposition-independent trajectories (DESIGN.md §4). to_fixed's range: |term|, |sum| <
+/// 2⁶³ ≈ 9.2e18; resolution 1.1e−19 (absolute); two hardware conversions per term (the compiler's generic double →
+/// __int128 conversion is a library call). A term that is not finite or is out of range throws instead of
+/// wrapping silently, so a NaN or an exploding overlap stops the run.
 #pragma once
 
 #include <cmath>
