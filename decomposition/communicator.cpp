@@ -183,6 +183,53 @@ void Communicator::exchange(const std::vector<std::byte>& send, const std::vecto
                 MPI_BYTE, as_comm(comm_));
 }
 
+struct PendingExchange::Requests {
+  std::vector<MPI_Request> list;
+};
+
+PendingExchange::PendingExchange() : requests_(std::make_unique<Requests>()) {}
+PendingExchange::PendingExchange(PendingExchange&&) noexcept = default;
+PendingExchange& PendingExchange::operator=(PendingExchange&& other) noexcept {
+  if (this != &other) finish(), requests_ = std::move(other.requests_);
+  return *this;
+}
+PendingExchange::~PendingExchange() { finish(); }
+
+void PendingExchange::finish() {
+  if (!requests_ || requests_->list.empty()) return;
+  MPI_Waitall(as_count(requests_->list.size()), requests_->list.data(), MPI_STATUSES_IGNORE);
+  requests_->list.clear();
+}
+
+bool PendingExchange::test() {
+  if (!requests_ || requests_->list.empty()) return true;
+  int done = 0;
+  MPI_Testall(as_count(requests_->list.size()), requests_->list.data(), &done, MPI_STATUSES_IGNORE);
+  if (done) requests_->list.clear();
+  return done != 0;
+}
+
+void Communicator::start_exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
+                                  std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset,
+                                  PendingExchange& pending) const {
+  pending.finish();
+  if (!pending.requests_) pending.requests_ = std::make_unique<PendingExchange::Requests>();
+  std::vector<MPI_Request>& list = pending.requests_->list;
+  constexpr int kTag = 0x5048;  // the exchanges between two ranks are matched in the order they were started
+  const MPI_Comm c = as_comm(comm_);
+  // Receives first, so that a message finds its buffer posted.
+  for (int r = 0; r < size_; ++r)
+    if (const std::size_t n = recv_offset[r + 1] - recv_offset[r]; n > 0) {
+      list.emplace_back();
+      MPI_Irecv(recv.data() + recv_offset[r], as_count(n), MPI_BYTE, r, kTag, c, &list.back());
+    }
+  for (int r = 0; r < size_; ++r)
+    if (const std::size_t n = send_offset[r + 1] - send_offset[r]; n > 0) {
+      list.emplace_back();
+      MPI_Isend(send.data() + send_offset[r], as_count(n), MPI_BYTE, r, kTag, c, &list.back());
+    }
+}
+
 std::vector<double> Communicator::allgather(const std::vector<double>& mine) const {
   int n = as_count(mine.size());
   std::vector<int> counts(size_), displ(size_);

@@ -25,6 +25,25 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
 };
 
+/// A personalised exchange in flight (Communicator::start_exchange): its buffers must stay alive and untouched
+/// until finish() returns. Reusable: the next start_exchange() into the same object allocates nothing.
+class PendingExchange {
+ public:
+  PendingExchange();
+  PendingExchange(PendingExchange&&) noexcept;
+  PendingExchange& operator=(PendingExchange&&) noexcept;
+  ~PendingExchange();  ///< finishes an exchange still in flight (the buffers are about to go)
+  /// Waits until every message of the exchange has been sent and received (no-op when none is in flight).
+  void finish();
+  /// Lets the messages advance (MPI_Testall) without waiting; true when all are done.
+  bool test();
+
+ private:
+  friend class Communicator;
+  struct Requests;  // MPI_Requests, kept out of this header (no mpi.h here)
+  std::unique_ptr<Requests> requests_;
+};
+
 /// MPI_COMM_WORLD, MPI_COMM_SELF or a split of one, with the collectives phistar uses.
 class Communicator {
  public:
@@ -60,6 +79,13 @@ class Communicator {
   /// Exchange with counts known on both sides (the ghost refresh): recv must already have the right size.
   void exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
                 std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset) const;
+  /// The same exchange begun without waiting: point-to-point messages to and from the ranks with data only (a
+  /// rank's cost follows its neighbours, not the rank count), so that work that does not read `recv` can run
+  /// while they travel. Not collective: the ranks that exchange data must start matching exchanges (same order of
+  /// calls between any two ranks). `pending` is finished first if it still holds an exchange.
+  void start_exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
+                      std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset,
+                      PendingExchange& pending) const;
   /// Concatenation of every rank's values, in rank order, on every rank.
   std::vector<double> allgather(const std::vector<double>& mine) const;
   /// Concatenation on `root` of every rank's bytes, in rank order (empty elsewhere).

@@ -90,32 +90,30 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double r
   for (std::size_t k = 0; k < recv_offset_.back(); ++k) p.append(get<GrainRecord>(ghosts, k));
 }
 
-template <typename Record, typename Pack, typename Unpack>
-void MpiDomain::replay(Pack pack, Unpack unpack) {
-  // The buffers live between calls (one refresh per step): resizing to the same size neither allocates nor clears.
-  std::vector<std::byte>& out = send_buffer_;
-  std::vector<std::byte>& in = recv_buffer_;
-  out.resize(send_index_.size() * sizeof(Record)), in.resize(recv_offset_.back() * sizeof(Record));
-  for (std::size_t k = 0; k < send_index_.size(); ++k) put(out, k, pack(send_index_[k]));
-  comm_.exchange(out, scaled(send_offset_, sizeof(Record)), in, scaled(recv_offset_, sizeof(Record)));
-  for (std::size_t k = 0; k < recv_offset_.back(); ++k) unpack(first_ghost_ + k, get<Record>(in, k));
+void MpiDomain::start_refresh(DemParticles& p) {
+  if (comm_.size() == 1) return;
+  // The buffers live between steps: resizing to the same size neither allocates nor clears.
+  send_buffer_.resize(send_index_.size() * sizeof(Motion)), recv_buffer_.resize(recv_offset_.back() * sizeof(Motion));
+  for (std::size_t k = 0; k < send_index_.size(); ++k) put(send_buffer_, k, Motion{p.s[send_index_[k]], p.u[send_index_[k]]});
+  comm_.start_exchange(send_buffer_, scaled(send_offset_, sizeof(Motion)), recv_buffer_,
+                       scaled(recv_offset_, sizeof(Motion)), refresh_);
+  refreshing_ = true;
 }
 
-void MpiDomain::refresh_ghosts(DemParticles& p) {
-  if (comm_.size() == 1) return;
-  replay<Motion>([&](std::uint32_t i) { return Motion{p.s[i], p.u[i]}; },
-                 [&](std::size_t g, const Motion& m) { p.s[g] = m.s, p.u[g] = m.u; });
+void MpiDomain::finish_refresh(DemParticles& p) {
+  if (!refreshing_) return;
+  refresh_.finish();
+  refreshing_ = false;
+  for (std::size_t k = 0; k < recv_offset_.back(); ++k) {
+    const auto m = get<Motion>(recv_buffer_, k);
+    p.s[first_ghost_ + k] = m.s, p.u[first_ghost_ + k] = m.u;
+  }
 }
 
-void MpiDomain::forward(std::vector<std::int32_t>& values) {
+template <typename T>
+void MpiDomain::forward_values(std::vector<T>& values, std::size_t width) {
   if (comm_.size() == 1) return;
-  replay<std::int32_t>([&](std::uint32_t i) { return values[i]; },
-                       [&](std::size_t g, std::int32_t v) { values[g] = v; });
-}
-
-void MpiDomain::forward(std::vector<double>& values, std::size_t width) {
-  if (comm_.size() == 1) return;
-  const std::size_t bytes = width * sizeof(double);
+  const std::size_t bytes = width * sizeof(T);
   std::vector<std::byte> out(send_index_.size() * bytes), in(recv_offset_.back() * bytes);
   for (std::size_t k = 0; k < send_index_.size(); ++k)
     std::memcpy(out.data() + k * bytes, values.data() + send_index_[k] * width, bytes);
@@ -123,5 +121,8 @@ void MpiDomain::forward(std::vector<double>& values, std::size_t width) {
   for (std::size_t k = 0; k < recv_offset_.back(); ++k)
     std::memcpy(values.data() + (first_ghost_ + k) * width, in.data() + k * bytes, bytes);
 }
+
+void MpiDomain::forward(std::vector<std::int32_t>& values) { forward_values(values, 1); }
+void MpiDomain::forward(std::vector<double>& values, std::size_t width) { forward_values(values, width); }
 
 }  // namespace phistar::decomposition

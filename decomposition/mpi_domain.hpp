@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 /// The DEM stage's Domain on MPI: grains owned by position (a Partition), ghosts exchanged as byte records.
 /// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
-/// whose region is within its radius + reach); refresh_ghosts() replays the plan with fresh positions and velocities.
-/// Cost per refresh: one MPI_Alltoallv of 48 bytes per ghost; per redistribute: two exchanges (migration,
-/// ghosts), each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a pass over the owned grains.
+/// whose region is within its radius + reach); a refresh replays the plan with fresh positions and velocities.
+/// Cost per refresh: 48 bytes per ghost in one nonblocking message to and from each rank that shares ghosts with
+/// this one (started by start_refresh(), waited for by finish_refresh(): the caller computes in between); per
+/// redistribute: two exchanges (migration, ghosts), each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a
+/// pass over the owned grains.
 /// Counts are in bytes as int: one exchange is limited to 2 GiB (~26 M grains scattered from rank 0).
 #pragma once
 
@@ -21,7 +23,9 @@ class MpiDomain final : public engine::dem::Domain {
   MpiDomain(Communicator comm, std::shared_ptr<const Partition> partition);
 
   void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double reach) override;
-  void refresh_ghosts(engine::dem::DemParticles& p) override;
+  void start_refresh(engine::dem::DemParticles& p) override;
+  void finish_refresh(engine::dem::DemParticles& p) override;
+  void progress_refresh() override { if (refreshing_) refresh_.test(); }
   void forward(std::vector<std::int32_t>& values) override;
   void forward(std::vector<double>& values, std::size_t width) override;
   void sum(std::span<engine::dem::FixedPoint> values) override { comm_.sum(values); }
@@ -38,8 +42,8 @@ class MpiDomain final : public engine::dem::Domain {
   const Partition& partition() const { return *partition_; }
 
  private:
-  template <typename Record, typename Pack, typename Unpack>
-  void replay(Pack pack, Unpack unpack);
+  template <typename T>
+  void forward_values(std::vector<T>& values, std::size_t width);
 
   Communicator comm_;
   std::shared_ptr<const Partition> partition_;
@@ -47,7 +51,9 @@ class MpiDomain final : public engine::dem::Domain {
   std::vector<std::size_t> send_offset_;    ///< per rank, into send_index_ (size + 1)
   std::vector<std::size_t> recv_offset_;    ///< per rank, ghosts received (size + 1)
   std::size_t first_ghost_ = 0;
-  std::vector<std::byte> send_buffer_, recv_buffer_;  ///< replay()'s, kept between steps
+  std::vector<std::byte> send_buffer_, recv_buffer_;  ///< the refresh's, kept between steps
+  PendingExchange refresh_;
+  bool refreshing_ = false;
 };
 
 }  // namespace phistar::decomposition

@@ -138,15 +138,21 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
   return touching;
 }
 
+/// Which pairs a call of forces() computes: the pairs of two owned grains (no ghost read), the others and the
+/// per-grain sums, or both.
+enum class Part { owned, rest, all };
+
+/// Adds part `part` of the step's forces to `sums` (which the first part finds zeroed); the last part writes
+/// p.force. `progress`, if set, is called now and then during the owned part.
 template <ContactModel Model, bool Tensile>
-GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
-                 const SumScales& scales, std::vector<Force4>& pair_force) {
-  GrainSums sums;
+void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
+            const SumScales& scales, std::vector<Force4>& pair_force, Part part, GrainSums& sums,
+            const std::function<void()>& progress) {
   const Vec3 L = cell.length, rate = cell.strain_rate;
   const double E = law.stiffness, zeta = law.damping_ratio;
   const PairSlots& slots = list.active();  // the apart pairs left out add ±0 (NeighbourList)
   const std::size_t n_pairs = slots.size();
-  pair_force.resize(n_pairs);
+  if (part != Part::rest) pair_force.resize(n_pairs);  // (drops the last call's zero slot, appended in pass 2)
   std::size_t touching = 0;
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
   // sums, each truncated to its group's quantum (exact_sum.hpp: scaled_term, as add_scaled) and added as integers, so the totals
@@ -159,12 +165,22 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   const std::size_t owned_pairs = slots.owned_a;
   const double scale[3] = {std::ldexp(1.0, scales.stress), std::ldexp(1.0, scales.stiffness),
                            std::ldexp(1.0, scales.viscosity)};
-  for (std::size_t q0 = 0; q0 < owned_pairs; q0 += kBlock) {
-    const std::size_t q1 = std::min(owned_pairs, q0 + kBlock);
+  // The slots [0, inner) pair two owned grains (PairSlots); a block boundary at `inner` changes no integer sum.
+  const std::size_t first = part == Part::rest ? slots.inner : 0;
+  const std::size_t last = part == Part::owned ? slots.inner : owned_pairs;
+  for (std::size_t q0 = first; q0 < last; q0 += kBlock) {
+    const std::size_t q1 = std::min(last, q0 + kBlock);
     BlockSums block;
     touching += pair_rows<Model, Tensile, true>(p, slots, L, rate, E, zeta, q0, q1, pair_force, scale, &block);
     for (int c = 0; c < 12; ++c) sums.v[kColumn[c]] += static_cast<FixedPoint>(block.v[c]) * scaled_unit(exponent[c]);
     sums.overflow += static_cast<std::uint64_t>(block.over);  // a term out of range (or NaN): recomputed coarser
+    // Every 512 pairs (a few µs) a decomposition may let its messages advance: MPI moves a large message only
+    // inside MPI calls, so without them the ghosts' copies would wait for finish_refresh().
+    if (progress && (q0 / kBlock) % 4 == 3) progress();
+  }
+  if (part == Part::owned) {
+    sums.contacts += touching;
+    return;
   }
   // Kinetic stress Σ m u ⊗ u, each grain's term truncated to the kinetic group's quantum as the pair terms are.
   const double kinetic_scale = std::ldexp(1.0, scales.kinetic);
@@ -193,7 +209,7 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
   }
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
   touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force);
-  sums.contacts = touching;
+  sums.contacts += touching;
   // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
   // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid
   // order, whatever the list holds beyond them. No branch: the side is a factor ±1, an exact multiplication.
@@ -219,7 +235,19 @@ GrainSums forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList&
       if (i != PairSlots::kNoGrain) p.force[i] = {total[g][0], total[g][1], total[g][2]};
     }
   }
-  return sums;
+}
+
+/// Calls forces<Model, Tensile>(…) for the law's model and viscous clipping.
+void dispatch(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
+              const SumScales& scales, Part part, GrainSums& sums, const std::function<void()>& progress = {}) {
+  // Per-pair scratch, kept between calls (one thread per rank; one step's parts at a time).
+  static thread_local std::vector<Force4> pair_force;
+  if (law.model == ContactModel::linear)
+    law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force, part, sums, progress)
+                        : forces<ContactModel::linear, false>(p, cell, list, law, scales, pair_force, part, sums, progress);
+  else
+    law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, scales, pair_force, part, sums, progress)
+                        : forces<ContactModel::hertz, false>(p, cell, list, law, scales, pair_force, part, sums, progress);
 }
 
 template <ContactModel Model, bool Tensile>
@@ -246,13 +274,25 @@ double pair_force(const DemParticles& p, const PeriodicCell& cell, const Contact
 
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                  const ContactLaw& law, const SumScales& scales) {
-  // Per-pair scratch, kept between calls (one thread per rank).
-  static thread_local std::vector<Force4> pair_force;
-  if (law.model == ContactModel::linear)
-    return law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force)
-                               : forces<ContactModel::linear, false>(p, cell, list, law, scales, pair_force);
-  return law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, scales, pair_force)
-                             : forces<ContactModel::hertz, false>(p, cell, list, law, scales, pair_force);
+  GrainSums sums;
+  dispatch(p, cell, list, law, scales, Part::all, sums);
+  return sums;
+}
+
+ContactForces::ContactForces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
+                             const ContactLaw& law, const SumScales& scales)
+    : p_(p), cell_(cell), list_(list), law_(law), scales_(scales) {}
+
+void ContactForces::owned_pairs(const std::function<void()>& progress) {
+  if (owned_done_) return;
+  dispatch(p_, cell_, list_, law_, scales_, Part::owned, sums_, progress);
+  owned_done_ = true;
+}
+
+GrainSums ContactForces::finish() {
+  owned_pairs();
+  dispatch(p_, cell_, list_, law_, scales_, Part::rest, sums_);
+  return sums_;
 }
 
 namespace {

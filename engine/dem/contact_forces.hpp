@@ -16,6 +16,7 @@
 #include <Eigen/Dense>
 
 #include <array>
+#include <functional>
 
 #include "dem/contact_law.hpp"
 #include "dem/exact_sum.hpp"
@@ -67,5 +68,28 @@ double pair_force(const DemParticles& p, const PeriodicCell& cell, const Contact
 /// every column at its group's quantum in `scales` (the default, 2⁻⁴⁰, holds terms below 2¹⁵; check `overflow`).
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
                                  const ContactLaw& law, const SumScales& scales = {});
+
+/// compute_contact_forces in two parts, so that a decomposition can refresh the ghosts in between: owned_pairs()
+/// computes the active pairs of two owned grains (they read no ghost), finish() the others, the kinetic terms and
+/// the per-grain sums, and returns the sums — the same bits as compute_contact_forces, since a pair's force does
+/// not depend on when it is computed and the sums are integers. Between the two calls the list, the cell and the
+/// owned grains must not change; the ghosts may. One object per step and thread (they share the pair scratch).
+class ContactForces {
+ public:
+  ContactForces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
+                const SumScales& scales);
+  /// `progress` (optional) is called every few hundred pairs: a decomposition's chance to advance its messages.
+  void owned_pairs(const std::function<void()>& progress = {});
+  GrainSums finish();  ///< runs owned_pairs() first if it was not called
+
+ private:
+  DemParticles& p_;
+  const PeriodicCell& cell_;
+  const NeighbourList& list_;
+  const ContactLaw& law_;
+  SumScales scales_;
+  GrainSums sums_;
+  bool owned_done_ = false;
+};
 
 }  // namespace phistar::engine::dem

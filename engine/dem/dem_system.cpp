@@ -135,13 +135,14 @@ void DemSystem::redistribute() {
   list_.build(p_, cell_, max_radius_);
 }
 
-void DemSystem::compute_forces() {
+void DemSystem::compute_forces(ContactForces* started) {
   // The per-pair columns' quanta follow the last step's totals (the same on every rank, restored by a snapshot);
   // a term beyond its range — counted per term, so the count is the same on any decomposition — makes every rank
   // recompute the step coarser.
   SumScales scales = SumScales::from(sums_);
   for (;;) {
-    GrainSums sums = compute_contact_forces(p_, cell_, list_, options_.law, scales);
+    GrainSums sums = started ? started->finish() : compute_contact_forces(p_, cell_, list_, options_.law, scales);
+    started = nullptr;
     std::array<FixedPoint, GrainSums::kSize + 1> reduced;
     std::copy(sums.v.begin(), sums.v.end(), reduced.begin());
     reduced.back() = static_cast<FixedPoint>(sums.overflow);
@@ -209,12 +210,22 @@ void DemSystem::step() {
   }
   for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
   const NeighbourList::Excursions moved = list_.excursions(p_, cell_);  // one pass for both tests
-  if (domain_->any(moved.stale)) redistribute();
-  else {
+  if (domain_->any(moved.stale)) {
+    redistribute();
+    compute_forces();
+  } else if (list_.resort_certain(p_, cell_, moved)) {  // (local: the forces are the same bits whenever it re-sorts)
     domain_->refresh_ghosts(p_);
-    list_.refresh_active(p_, cell_, moved);  // local: the forces are the same bits whenever it re-sorts
+    list_.refresh_active(p_, cell_, moved);
+    compute_forces();
+  } else {
+    // The pairs of two owned grains read no ghost: computed while the ghosts' copies travel.
+    ContactForces started(p_, cell_, list_, options_.law, SumScales::from(sums_));
+    domain_->start_refresh(p_);
+    started.owned_pairs([this] { domain_->progress_refresh(); });
+    domain_->finish_refresh(p_);
+    if (list_.refresh_active(p_, cell_, moved)) compute_forces();  // a ghost's motion re-sorted: new slots
+    else compute_forces(&started);
   }
-  compute_forces();
   update_strain_rates();
   kick();
   time_ += dt_;

@@ -210,7 +210,8 @@ class DemSystem {
   void set_strain_rate(const Vec3& rate) { cell_.strain_rate = rate; }
 
  private:
-  void compute_forces();
+  /// Forces and reduced sums of this step; `started`: a ContactForces of this step whose first part is done.
+  void compute_forces(ContactForces* started = nullptr);
   void update_strain_rates();
   void redistribute();
   void start(const HardSphereState& seed, const Vec3* lengths);

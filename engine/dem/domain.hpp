@@ -30,8 +30,15 @@ class Domain {
   /// r_max + skin every pair within r_i + r_j + skin has both grains on the ranks that own either, and a small grain
   /// travels less far than a large one (for a 1:3 mixture its halo is 2.3 d instead of 3.3 d).
   virtual void redistribute(DemParticles& p, const PeriodicCell& cell, double reach) = 0;
-  /// Copies the owners' current positions and velocities into the ghosts made by the last redistribute().
-  virtual void refresh_ghosts(DemParticles& p) = 0;
+  /// Copies the owners' current positions and velocities into the ghosts made by the last redistribute(), in two
+  /// halves so that work that reads no ghost can run while the copies travel: start_refresh() reads the owned
+  /// grains, finish_refresh() writes the ghosts. Between the two, the owned grains' s and u must not change and
+  /// the ghosts' must not be read.
+  virtual void start_refresh(DemParticles& p) = 0;
+  virtual void finish_refresh(DemParticles& p) = 0;
+  /// Lets a started refresh advance (between start_refresh and finish_refresh; may be a no-op).
+  virtual void progress_refresh() {}
+  void refresh_ghosts(DemParticles& p) { start_refresh(p), finish_refresh(p); }
   /// Copies one value per owned grain into the ghost slots (values.size() == p.size()).
   virtual void forward(std::vector<std::int32_t>& values) = 0;
   /// The same for `width` doubles per grain (values.size() == p.size() · width).
@@ -56,7 +63,8 @@ class Domain {
 class SerialDomain final : public Domain {
  public:
   void redistribute(DemParticles& p, const PeriodicCell&, double) override { p.truncate_to_owned(); }
-  void refresh_ghosts(DemParticles&) override {}
+  void start_refresh(DemParticles&) override {}
+  void finish_refresh(DemParticles&) override {}
   void forward(std::vector<std::int32_t>&) override {}
   void forward(std::vector<double>&, std::size_t) override {}
   void sum(std::span<FixedPoint>) override {}

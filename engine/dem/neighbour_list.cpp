@@ -82,7 +82,7 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
 
 void PairSlots::clear() {
   a.clear(), b.clear(), a3.clear(), b3.clear(), contact.clear(), root_mass.clear(), radius.clear();
-  owned_a = 0;
+  owned_a = 0, inner = 0;
 }
 
 void PairSlots::push(const PairSlots& from, std::size_t q) {
@@ -170,16 +170,22 @@ void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
   active_.clear();
   active_.entry.clear();
   active_slot_.assign(all_.size(), kNone);
-  for (std::size_t q = 0; q < all_.size(); ++q) {
-    if (q == all_.owned_a) active_.owned_a = active_.size();
+  auto take = [&](std::size_t q) {
     const Vec3 l = cell.separation(p.s[all_.a[q]], p.s[all_.b[q]]);
     const double cut = all_.contact[q] + active_skin_;
     if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] < cut * cut) {
       active_slot_[q] = static_cast<std::uint32_t>(active_.size());
       active_.push(all_, q);
     }
-  }
-  if (all_.owned_a == all_.size()) active_.owned_a = active_.size();
+  };
+  // Pairs of two owned grains first (PairSlots::inner), then owned a with a ghost b, then ghost a.
+  for (std::size_t q = 0; q < all_.owned_a; ++q)
+    if (all_.b[q] < p.owned) take(q);
+  active_.inner = active_.size();
+  for (std::size_t q = 0; q < all_.owned_a; ++q)
+    if (all_.b[q] >= p.owned) take(q);
+  active_.owned_a = active_.size();
+  for (std::size_t q = all_.owned_a; q < all_.size(); ++q) take(q);
   // Each grain's active entries: its whole-list entries in the same (partner-gid) order, inactive ones left out.
   active_.offset.assign(p.owned + 1, 0);
   for (std::size_t i = 0; i < p.owned; ++i) {
@@ -210,6 +216,12 @@ bool NeighbourList::refresh_active(const DemParticles& p, const PeriodicCell& ce
   }
   activate(p, cell);
   return true;
+}
+
+bool NeighbourList::resort_certain(const DemParticles& p, const PeriodicCell& cell, const Excursions& owned) const {
+  if (active_skin_ >= skin_) return false;
+  if (s_at_active_.size() != p.size() || !(owned.owned_active2 < INFINITY)) return true;
+  return excursion_of(owned.owned_active2, cell, length_at_active_) > active_skin_ * (1.0 - 1e-9);
 }
 
 double NeighbourList::max_displacement2(const DemParticles& p, const PeriodicCell& cell, const std::vector<Vec3>& s0v,

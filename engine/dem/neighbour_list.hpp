@@ -15,8 +15,10 @@
 /// last sorted (activate(), at every build and whenever the same test with active_skin, counted from that sort and
 /// over owned and ghost grains alike, fails: a local decision, no communication). The others are certainly apart,
 /// and an apart pair adds exactly ±0 to a force and 0 to the fixed-point sums, so the forces are the same bits as
-/// over the whole list while the kernel skips most of the skin's ~40 % of apart pairs. The whole list (skin) stays
-/// for the statistics, the bond order and the check's overlap scan.
+/// over the whole list while the kernel skips most of the skin's ~40 % of apart pairs. The active slots are ordered
+/// pairs of two owned grains, owned a with a ghost b, ghost a: the first group reads no ghost, so it can be computed
+/// while the ghosts are refreshed. The whole list (skin) stays for the statistics, the bond order and the check's
+/// overlap scan.
 #pragma once
 
 #include <cmath>
@@ -30,7 +32,7 @@ namespace phistar::engine::dem {
 /// Pair slots for the force kernel (see NeighbourList). Slot q is the pair (a[q], b[q]), gid_a < gid_b, with its
 /// constants set at the build (read in slot order instead of gathering both grains' radii and masses and dividing):
 /// r_a + r_b, √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b). Slots [0, owned_a) have an owned
-/// a, grouped by a; the rest a ghost a. Owned grain i's full-list entries are [offset[i], offset[i + 1]) of
+/// a (in the whole list grouped by a; the active slots put the pairs of two owned grains first); the rest a ghost a. Owned grain i's full-list entries are [offset[i], offset[i + 1]) of
 /// `entry`, in partner-gid order, each a slot with kSideB set when i is the pair's b.
 struct PairSlots {
   static constexpr std::uint32_t kSideB = 1u << 31;
@@ -38,6 +40,9 @@ struct PairSlots {
   std::vector<std::uint32_t> a3, b3;  ///< 3a, 3b: offsets into the flat coordinate arrays (push() fills them)
   std::vector<double> contact, root_mass, radius;
   std::size_t owned_a = 0;
+  /// In the active slots, [0, inner) pair two owned grains (the pairs a decomposition can compute before the
+  /// ghosts are refreshed), [inner, owned_a) an owned a with a ghost b; in the whole list inner = 0 (not sorted so).
+  std::size_t inner = 0;
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> entry;
   /// The same entries laid out for the force kernel's per-grain sums (active pairs only): the owned grains in
@@ -79,6 +84,9 @@ class NeighbourList {
   };
   Excursions excursions(const DemParticles& p, const PeriodicCell& cell) const;
   bool refresh_active(const DemParticles& p, const PeriodicCell& cell, const Excursions& owned);
+  /// True when refresh_active(p, cell, owned) will re-sort whatever the ghosts did: its test already fails on the
+  /// owned grains (a step then has no active pair to compute before the ghosts' refresh).
+  bool resort_certain(const DemParticles& p, const PeriodicCell& cell, const Excursions& owned) const;
 
   std::size_t begin(std::size_t i) const { return all_.offset[i]; }
   std::size_t end(std::size_t i) const { return all_.offset[i + 1]; }

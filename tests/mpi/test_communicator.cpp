@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // On exactly 2 ranks: rank 0 parses the job and seeds; the job text and the seeded state reach rank 1 bit for
-// bit, and rank 1 resolves the same job from the text (what `phistar run` will rely on before the scatter).
+// bit, and rank 1 resolves the same job from the text (what `phistar run` will rely on before the scatter); the
+// nonblocking exchange of the ghost refresh delivers what the collective one does.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -48,4 +49,29 @@ TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
     mismatches += std::memcmp(state.position[i].data(), local.position[i].data(), 3 * sizeof(double)) != 0;
   EXPECT_EQ(comm.sum(mismatches), 0);
   EXPECT_EQ(comm.sum(static_cast<std::int64_t>(state.size())), 2 * 300);
+}
+
+TEST(Communicator, StartedExchangesDeliverWhatTheBlockingOneDoes) {
+  // Uneven counts, a message to oneself and one empty direction per round; several exchanges in flight one after
+  // the other through one PendingExchange, each checked against the collective exchange of the same data.
+  const auto comm = decomposition::Communicator::world();
+  const int me = comm.rank(), ranks = comm.size();
+  decomposition::PendingExchange pending;
+  for (int round = 0; round < 4; ++round) {
+    std::vector<std::size_t> send_offset(ranks + 1, 0);
+    std::vector<std::byte> send;
+    for (int r = 0; r < ranks; ++r) {
+      const std::size_t n = (round + me + r) % 3 == 0 ? 0 : 1000 * (1 + round) + 17 * (me + 2 * r);
+      for (std::size_t k = 0; k < n; ++k) send.push_back(static_cast<std::byte>((k * 31 + me * 7 + r + round) & 0xff));
+      send_offset[r + 1] = send.size();
+    }
+    std::vector<std::size_t> recv_offset;
+    const std::vector<std::byte> expected = comm.exchange(send, send_offset, recv_offset);
+    std::vector<std::byte> received(expected.size(), std::byte{0});
+    comm.start_exchange(send, send_offset, received, recv_offset, pending);
+    while (!pending.test()) {
+    }
+    pending.finish();  // a no-op once test() said done
+    EXPECT_EQ(comm.sum(static_cast<std::int64_t>(received != expected)), 0) << "round " << round;
+  }
 }

@@ -3,7 +3,8 @@
 //  - halo completeness: every pair within the neighbour cutoff is listed, once from each side, on 2 ranks (rank
 //    grid cut along x, along y, METIS blocks) and on 1 rank (periodic images through the minimum image);
 //  - migration: after many steps of moving grains every global id is owned exactly once;
-//  - the same forces and global sums, bitwise, for the same configuration;
+//  - the same forces and global sums, bitwise, for the same configuration, also when computed in two parts
+//    around the ghost refresh (the first reading no ghost);
 //  - the same trajectory, bitwise (positions, velocities, cell), over steps that migrate grains.
 // Checks are reduced over ranks so that rank 0's report covers both.
 #include <gtest/gtest.h>
@@ -142,6 +143,52 @@ TEST(Decomposition, ForcesAndSumsAreBitwiseTheSameOnOneAndTwoRanks) {
     EXPECT_EQ(world.sum(different), 0) << "grains whose force differs from the one-process force";
     EXPECT_EQ(world.sum(differ(sums.v.data(), ref_sums.v.data(), sizeof(sums.v))), 0) << "global sums differ";
     EXPECT_EQ(world.sum(static_cast<std::int64_t>(sums.contacts)), static_cast<std::int64_t>(ref_sums.contacts));
+  }
+}
+
+TEST(Decomposition, ForcesInTwoPartsAroundTheGhostRefreshAreTheSameBitsAndTheFirstReadsNoGhost) {
+  // The dynamics compute the pairs of two owned grains while the ghosts' copies travel (ContactForces): here the
+  // ghosts hold wrong values during that part (shifted, fast: NaN would be invisible, an apart pair's terms are
+  // selected away), so a ghost read there would show in the forces or the sums.
+  const auto world = Communicator::world();
+  const ContactLaw law{ContactModel::linear, 1e4, 1.0};
+  for (const auto& layout : two_rank_layouts()) {
+    PeriodicCell cell;
+    DemParticles p = particles_from(on_first_rank(world), cell);
+    cell.length = {dense_binary().box, dense_binary().box, dense_binary().box};
+    for (double& L : cell.length) L *= 0.99;
+    cell.strain_rate = {-1e-3, 2e-3, 0.0};
+    decomposition::MpiDomain domain(world, layout.partition);
+    domain.redistribute(p, cell, 1.8);
+    NeighbourList list(0.3, 0.05);
+    list.build(p, cell);
+    const GrainSums whole = compute_contact_forces(p, cell, list, law);
+    const std::vector<Vec3> whole_force(p.force.begin(), p.force.begin() + static_cast<std::ptrdiff_t>(p.owned));
+
+    const PairSlots& slots = list.active();
+    std::int64_t misplaced = 0;
+    for (std::size_t q = 0; q < slots.size(); ++q) {
+      const bool a_owned = slots.a[q] < p.owned, b_owned = slots.b[q] < p.owned;
+      misplaced += q < slots.inner ? !(a_owned && b_owned) : q < slots.owned_a ? !(a_owned && !b_owned) : a_owned;
+    }
+    for (std::size_t g = p.owned; g < p.size(); ++g)
+      for (int a = 0; a < 3; ++a) p.s[g][a] = PeriodicCell::wrap(p.s[g][a] + 1e-4), p.u[g][a] = 1e3;
+    std::fill(p.force.begin(), p.force.end(), Vec3{0, 0, 0});
+    ContactForces parts(p, cell, list, law, SumScales{});
+    domain.start_refresh(p);
+    parts.owned_pairs();
+    domain.finish_refresh(p);
+    const GrainSums sums = parts.finish();
+    std::int64_t different = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) different += differ(&p.force[i], &whole_force[i], sizeof(Vec3));
+    SCOPED_TRACE(layout.name);
+    EXPECT_EQ(world.sum(misplaced), 0) << "active slots out of their group (inner, ghost b, ghost a)";
+    EXPECT_GT(world.sum(static_cast<std::int64_t>(slots.inner)), 0);
+    EXPECT_GT(world.sum(static_cast<std::int64_t>(slots.owned_a - slots.inner)), 0) << "no owned–ghost pair";
+    EXPECT_EQ(world.sum(different), 0) << "grains whose force differs from the one-part computation";
+    EXPECT_EQ(world.sum(differ(sums.v.data(), whole.v.data(), sizeof(sums.v))), 0) << "sums differ";
+    EXPECT_EQ(sums.contacts, whole.contacts);
+    EXPECT_EQ(sums.overflow, whole.overflow);
   }
 }
 
