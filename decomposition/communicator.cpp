@@ -193,7 +193,11 @@ PendingExchange& PendingExchange::operator=(PendingExchange&& other) noexcept {
   if (this != &other) finish(), requests_ = std::move(other.requests_);
   return *this;
 }
-PendingExchange::~PendingExchange() { finish(); }
+PendingExchange::~PendingExchange() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) finish();  // (after MPI_Finalize, e.g. while an exception unwinds, there is nothing to wait for)
+}
 
 void PendingExchange::finish() {
   if (!requests_ || requests_->list.empty()) return;
