@@ -7,8 +7,12 @@
 /// `--lammps-data FILE` writes the timed starting configuration (atom_style sphere, with velocities) so that
 /// bench/lammps/ can run LAMMPS on exactly the same grains.
 /// Also times the contact statistics of the final state (DemSystem::statistics), in units of steps.
+/// `--chunks C` times the steps in C parts between barriers and also prints the best, median and worst part's rate
+/// (on a shared machine the best part is the least disturbed).
 /// Usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE]
 ///                  [--skin D] [--active-skin D]   (DemOptions::skin, active_skin; statistics skipped below skin 0.2)
+///                  [--chunks C]
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <ctime>
@@ -68,7 +72,7 @@ int main(int argc, char** argv) {
   decomposition::MpiSession mpi(&argc, &argv);
   const auto comm = decomposition::Communicator::world();
   std::array<int, 3> rep{1, 1, 1};
-  long warmup = 20000, steps = 5000;
+  long warmup = 20000, steps = 5000, chunks = 1;
   double kappa = 1e4, skin = engine::dem::DemOptions{}.skin, active_skin = engine::dem::DemOptions{}.active_skin;
   bool metis = false;
   std::string lammps;
@@ -77,13 +81,14 @@ int main(int argc, char** argv) {
     if (a == "--replicate" && k + 3 < argc) rep = {std::atoi(argv[k + 1]), std::atoi(argv[k + 2]), std::atoi(argv[k + 3])}, k += 3;
     else if (a == "--warmup" && k + 1 < argc) warmup = std::atol(argv[++k]);
     else if (a == "--steps" && k + 1 < argc) steps = std::atol(argv[++k]);
+    else if (a == "--chunks" && k + 1 < argc) chunks = std::max(1L, std::atol(argv[++k]));
     else if (a == "--kappa" && k + 1 < argc) kappa = std::atof(argv[++k]);
     else if (a == "--metis") metis = true;
     else if (a == "--skin" && k + 1 < argc) skin = std::atof(argv[++k]);
     else if (a == "--active-skin" && k + 1 < argc) active_skin = std::atof(argv[++k]);
     else if (a == "--lammps-data" && k + 1 < argc) lammps = argv[++k];
     else {
-      if (comm.rank() == 0) std::fprintf(stderr, "usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE] [--skin D] [--active-skin D]\n");
+      if (comm.rank() == 0) std::fprintf(stderr, "usage: bench_dem [--replicate a b c] [--warmup W] [--steps S] [--kappa K] [--metis] [--lammps-data FILE] [--skin D] [--active-skin D] [--chunks C]\n");
       return 2;
     }
   }
@@ -141,7 +146,17 @@ int main(int argc, char** argv) {
   comm.barrier();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  for (long k = 0; k < steps; ++k) dem.step();
+  // The timed steps in `chunks` parts, each timed between barriers: on a noisy machine the best part estimates what
+  // the code can do, the median what a run gets (the whole run's rate is printed as before).
+  std::vector<double> chunk_rate;
+  for (long c = 0; c < chunks; ++c) {
+    const long n = steps / chunks + (c < steps % chunks ? 1 : 0);
+    const auto c_start = std::chrono::steady_clock::now();
+    for (long k = 0; k < n; ++k) dem.step();
+    if (chunks > 1) comm.barrier();
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - c_start).count();
+    chunk_rate.push_back(static_cast<double>(dem.grains()) * static_cast<double>(n) / t);
+  }
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // rank 0's CPU time: less noisy on a shared machine
   comm.barrier();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -160,6 +175,11 @@ int main(int argc, char** argv) {
   if (comm.rank() == 0 && skin >= 0.2)  // the bond order needs lists of skin ≥ 0.2
     std::printf("statistics: %.3f s = the cost of %.0f steps (z* = %.3f, Q6 = %.4f)\n", stats_wall,
                 stats_wall / (wall / static_cast<double>(steps)), stats.z_star(), stats.order.q6);
+  if (comm.rank() == 0 && chunks > 1) {
+    std::sort(chunk_rate.begin(), chunk_rate.end());
+    std::printf("chunks: %ld of ~%ld steps, particle-steps/s best %.3e median %.3e worst %.3e\n", chunks, steps / chunks,
+                chunk_rate.back(), chunk_rate[chunk_rate.size() / 2], chunk_rate.front());
+  }
   if (comm.rank() == 0)
     std::printf("bench_dem N=%zu ranks=%d (%s) kappa=%g phi=%.4f steps=%ld wall=%.3f s  %.3e particle-steps/s  "
                 "(%.3e per rank)  cpu=%.3f s (rank 0: %.3e per CPU-second)  list entries/grain %.1f (active %.1f)  "

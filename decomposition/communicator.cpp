@@ -213,13 +213,12 @@ bool PendingExchange::test() {
   return done != 0;
 }
 
-void Communicator::start_exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
-                                  std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset,
+void Communicator::start_exchange(std::span<const std::byte> send, const std::vector<std::size_t>& send_offset,
+                                  std::span<std::byte> recv, const std::vector<std::size_t>& recv_offset,
                                   PendingExchange& pending) const {
-  pending.finish();
   if (!pending.requests_) pending.requests_ = std::make_unique<PendingExchange::Requests>();
   std::vector<MPI_Request>& list = pending.requests_->list;
-  constexpr int kTag = 0x5048;  // the exchanges between two ranks are matched in the order they were started
+  constexpr int kTag = 0x5048;  // the messages between two ranks are matched in the order they were started
   const MPI_Comm c = as_comm(comm_);
   // Receives first, so that a message finds its buffer posted.
   for (int r = 0; r < size_; ++r)
@@ -230,6 +229,7 @@ void Communicator::start_exchange(const std::vector<std::byte>& send, const std:
   for (int r = 0; r < size_; ++r)
     if (const std::size_t n = send_offset[r + 1] - send_offset[r]; n > 0) {
       list.emplace_back();
+      // (MPI-3 takes a const buffer; Open MPI 4 and MPICH declare it so.)
       MPI_Isend(send.data() + send_offset[r], as_count(n), MPI_BYTE, r, kTag, c, &list.back());
     }
 }

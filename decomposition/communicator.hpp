@@ -25,8 +25,8 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
 };
 
-/// A personalised exchange in flight (Communicator::start_exchange): its buffers must stay alive and untouched
-/// until finish() returns. Reusable: the next start_exchange() into the same object allocates nothing.
+/// Personalised exchanges in flight (Communicator::start_exchange; one or several): their buffers must stay alive
+/// and untouched until finish() returns. Reusable: the next exchanges into the same object allocate nothing.
 class PendingExchange {
  public:
   PendingExchange();
@@ -82,9 +82,9 @@ class Communicator {
   /// The same exchange begun without waiting: point-to-point messages to and from the ranks with data only (a
   /// rank's cost follows its neighbours, not the rank count), so that work that does not read `recv` can run
   /// while they travel. Not collective: the ranks that exchange data must start matching exchanges (same order of
-  /// calls between any two ranks). `pending` is finished first if it still holds an exchange.
-  void start_exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
-                      std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset,
+  /// calls between any two ranks). The messages join those already in `pending`; its finish() waits for all.
+  void start_exchange(std::span<const std::byte> send, const std::vector<std::size_t>& send_offset,
+                      std::span<std::byte> recv, const std::vector<std::size_t>& recv_offset,
                       PendingExchange& pending) const;
   /// Concatenation of every rank's values, in rank order, on every rank.
   std::vector<double> allgather(const std::vector<double>& mine) const;

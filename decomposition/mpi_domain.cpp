@@ -28,9 +28,6 @@ std::vector<std::size_t> scaled(const std::vector<std::size_t>& offset, std::siz
   return out;
 }
 
-struct Motion {
-  engine::Vec3 s, u;
-};
 }  // namespace
 
 MpiDomain::MpiDomain(Communicator comm, std::shared_ptr<const Partition> partition)
@@ -92,23 +89,21 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double r
 
 void MpiDomain::start_refresh(DemParticles& p) {
   if (comm_.size() == 1) return;
-  // The buffers live between steps: resizing to the same size neither allocates nor clears.
-  send_buffer_.resize(send_index_.size() * sizeof(Motion)), recv_buffer_.resize(recv_offset_.back() * sizeof(Motion));
-  for (std::size_t k = 0; k < send_index_.size(); ++k) put(send_buffer_, k, Motion{p.s[send_index_[k]], p.u[send_index_[k]]});
-  comm_.start_exchange(send_buffer_, scaled(send_offset_, sizeof(Motion)), recv_buffer_,
-                       scaled(recv_offset_, sizeof(Motion)), refresh_);
-  refreshing_ = true;
+  // Positions and velocities travel as two messages per neighbour, received straight into the ghosts' s and u
+  // (the ghosts of a rank are contiguous, in the order it sends them): no unpacking. The send side gathers.
+  const std::size_t n = send_index_.size();
+  send_motion_.resize(2 * n);  // (same size each step: no allocation)
+  for (std::size_t k = 0; k < n; ++k) send_motion_[k] = p.s[send_index_[k]], send_motion_[n + k] = p.u[send_index_[k]];
+  const std::span<const engine::Vec3> out(send_motion_);
+  const auto send_offset = scaled(send_offset_, sizeof(engine::Vec3)), recv_offset = scaled(recv_offset_, sizeof(engine::Vec3));
+  const std::size_t ghosts = recv_offset_.back();
+  comm_.start_exchange(std::as_bytes(out.first(n)), send_offset,
+                       std::as_writable_bytes(std::span(p.s).subspan(first_ghost_, ghosts)), recv_offset, refresh_);
+  comm_.start_exchange(std::as_bytes(out.subspan(n)), send_offset,
+                       std::as_writable_bytes(std::span(p.u).subspan(first_ghost_, ghosts)), recv_offset, refresh_);
 }
 
-void MpiDomain::finish_refresh(DemParticles& p) {
-  if (!refreshing_) return;
-  refresh_.finish();
-  refreshing_ = false;
-  for (std::size_t k = 0; k < recv_offset_.back(); ++k) {
-    const auto m = get<Motion>(recv_buffer_, k);
-    p.s[first_ghost_ + k] = m.s, p.u[first_ghost_ + k] = m.u;
-  }
-}
+void MpiDomain::finish_refresh(DemParticles&) { refresh_.finish(); }
 
 template <typename T>
 void MpiDomain::forward_values(std::vector<T>& values, std::size_t width) {

@@ -2,10 +2,10 @@
 /// The DEM stage's Domain on MPI: grains owned by position (a Partition), ghosts exchanged as byte records.
 /// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
 /// whose region is within its radius + reach); a refresh replays the plan with fresh positions and velocities.
-/// Cost per refresh: 48 bytes per ghost in one nonblocking message to and from each rank that shares ghosts with
-/// this one (started by start_refresh(), waited for by finish_refresh(): the caller computes in between); per
-/// redistribute: two exchanges (migration, ghosts), each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a
-/// pass over the owned grains.
+/// Cost per refresh: 48 bytes per ghost in two nonblocking messages (positions, velocities) to and from each rank
+/// that shares ghosts with this one, received straight into the ghosts' arrays (started by start_refresh(), waited
+/// for by finish_refresh(): the caller computes in between); per redistribute: two exchanges (migration, ghosts),
+/// each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a pass over the owned grains.
 /// Counts are in bytes as int: one exchange is limited to 2 GiB (~26 M grains scattered from rank 0).
 #pragma once
 
@@ -25,7 +25,7 @@ class MpiDomain final : public engine::dem::Domain {
   void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double reach) override;
   void start_refresh(engine::dem::DemParticles& p) override;
   void finish_refresh(engine::dem::DemParticles& p) override;
-  void progress_refresh() override { if (refreshing_) refresh_.test(); }
+  void progress_refresh() override { refresh_.test(); }
   void forward(std::vector<std::int32_t>& values) override;
   void forward(std::vector<double>& values, std::size_t width) override;
   void sum(std::span<engine::dem::FixedPoint> values) override { comm_.sum(values); }
@@ -51,9 +51,8 @@ class MpiDomain final : public engine::dem::Domain {
   std::vector<std::size_t> send_offset_;    ///< per rank, into send_index_ (size + 1)
   std::vector<std::size_t> recv_offset_;    ///< per rank, ghosts received (size + 1)
   std::size_t first_ghost_ = 0;
-  std::vector<std::byte> send_buffer_, recv_buffer_;  ///< the refresh's, kept between steps
+  std::vector<engine::Vec3> send_motion_;  ///< the refresh's gathered s then u, kept between steps
   PendingExchange refresh_;
-  bool refreshing_ = false;
 };
 
 }  // namespace phistar::decomposition
