@@ -36,6 +36,7 @@ MpiDomain::MpiDomain(Communicator comm, std::shared_ptr<const Partition> partiti
     throw std::invalid_argument("MPI domain: " + partition_->describe() + " for " + std::to_string(comm_.size()) + " ranks");
   send_offset_.assign(comm_.size() + 1, 0);
   recv_offset_.assign(comm_.size() + 1, 0);
+  send_vec3_bytes_ = send_offset_, recv_vec3_bytes_ = recv_offset_;
 }
 
 void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double reach) {
@@ -83,6 +84,7 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double r
   const auto ghosts = comm_.exchange(out, scaled(send_offset_, sizeof(GrainRecord)), ghost_bytes);
   recv_offset_ = ghost_bytes;
   for (auto& o : recv_offset_) o /= sizeof(GrainRecord);
+  send_vec3_bytes_ = scaled(send_offset_, sizeof(engine::Vec3)), recv_vec3_bytes_ = scaled(recv_offset_, sizeof(engine::Vec3));
   first_ghost_ = p.owned;
   for (std::size_t k = 0; k < recv_offset_.back(); ++k) p.append(get<GrainRecord>(ghosts, k));
 }
@@ -95,12 +97,11 @@ void MpiDomain::start_refresh(DemParticles& p) {
   send_motion_.resize(2 * n);  // (same size each step: no allocation)
   for (std::size_t k = 0; k < n; ++k) send_motion_[k] = p.s[send_index_[k]], send_motion_[n + k] = p.u[send_index_[k]];
   const std::span<const engine::Vec3> out(send_motion_);
-  const auto send_offset = scaled(send_offset_, sizeof(engine::Vec3)), recv_offset = scaled(recv_offset_, sizeof(engine::Vec3));
   const std::size_t ghosts = recv_offset_.back();
-  comm_.start_exchange(std::as_bytes(out.first(n)), send_offset,
-                       std::as_writable_bytes(std::span(p.s).subspan(first_ghost_, ghosts)), recv_offset, refresh_);
-  comm_.start_exchange(std::as_bytes(out.subspan(n)), send_offset,
-                       std::as_writable_bytes(std::span(p.u).subspan(first_ghost_, ghosts)), recv_offset, refresh_);
+  comm_.start_exchange(std::as_bytes(out.first(n)), send_vec3_bytes_,
+                       std::as_writable_bytes(std::span(p.s).subspan(first_ghost_, ghosts)), recv_vec3_bytes_, refresh_);
+  comm_.start_exchange(std::as_bytes(out.subspan(n)), send_vec3_bytes_,
+                       std::as_writable_bytes(std::span(p.u).subspan(first_ghost_, ghosts)), recv_vec3_bytes_, refresh_);
 }
 
 void MpiDomain::finish_refresh(DemParticles&) { refresh_.finish(); }

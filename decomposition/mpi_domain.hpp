@@ -50,6 +50,7 @@ class MpiDomain final : public engine::dem::Domain {
   std::vector<std::uint32_t> send_index_;   ///< owned grains to copy, grouped by destination rank
   std::vector<std::size_t> send_offset_;    ///< per rank, into send_index_ (size + 1)
   std::vector<std::size_t> recv_offset_;    ///< per rank, ghosts received (size + 1)
+  std::vector<std::size_t> send_vec3_bytes_, recv_vec3_bytes_;  ///< the two offsets × sizeof(Vec3), for the refresh
   std::size_t first_ghost_ = 0;
   std::vector<engine::Vec3> send_motion_;  ///< the refresh's gathered s then u, kept between steps
   PendingExchange refresh_;
