@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
     if (comm.rank() == 0) write_lammps_data(lammps, all, dem.cell().length);
   }
   const auto builds0 = dem.neighbours().builds(), sorts0 = dem.neighbours().activations();
+  const auto measures0 = dem.neighbours().measures();
   comm.barrier();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
@@ -183,11 +184,12 @@ int main(int argc, char** argv) {
   if (comm.rank() == 0)
     std::printf("bench_dem N=%zu ranks=%d (%s) kappa=%g phi=%.4f steps=%ld wall=%.3f s  %.3e particle-steps/s  "
                 "(%.3e per rank)  cpu=%.3f s (rank 0: %.3e per CPU-second)  list entries/grain %.1f (active %.1f)  "
-                "ghosts/grain %.2f  pair slots max/mean %.3f  rebuilds %llu  active re-sorts %llu\n",
+                "ghosts/grain %.2f  pair slots max/mean %.3f  rebuilds %llu  active re-sorts %llu  displacement passes %llu\n",
                 dem.grains(), comm.size(), partition->describe().c_str(), kappa, dem.packing_fraction(), steps, wall,
                 static_cast<double>(dem.grains()) * steps / wall, static_cast<double>(dem.grains()) * steps / wall / comm.size(),
                 cpu, static_cast<double>(dem.particles().owned) * steps / cpu, static_cast<double>(pairs) / dem.grains(), static_cast<double>(active) / dem.grains(),
                 static_cast<double>(ghosts) / dem.grains(), imbalance, static_cast<unsigned long long>(dem.neighbours().builds() - builds0),
-                static_cast<unsigned long long>(dem.neighbours().activations() - sorts0));
+                static_cast<unsigned long long>(dem.neighbours().activations() - sorts0),
+                static_cast<unsigned long long>(dem.neighbours().measures() - measures0));
   return 0;
 }

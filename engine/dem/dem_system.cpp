@@ -180,21 +180,26 @@ void DemSystem::step() {
   // Flat arrays and written-out components, for the vectoriser (the same operations in the same order per
   // component: the bits of the scalar loops). The owned count is read at each kick: a redistribution between the
   // two changes it.
+  // Returns the largest |u|² after the kick (for the list's displacement bounds; a maximum is exact in any order).
   auto kick = [&] {
     const std::size_t n = p_.owned;
     double* u = p_.u.data()->data();
     const double* f = p_.force.data()->data();
     const double* m = p_.mass.data();
     const double c0 = cell_.strain_rate[0] + drag, c1 = cell_.strain_rate[1] + drag, c2 = cell_.strain_rate[2] + drag;
-#pragma omp simd
+    double fastest2 = 0.0;
+#pragma omp simd reduction(max : fastest2)
     for (std::size_t i = 0; i < n; ++i) {
       const double inv_m = 1.0 / m[i];  // one division per grain, not three
       u[3 * i] += half * (f[3 * i] * inv_m - c0 * u[3 * i]);
       u[3 * i + 1] += half * (f[3 * i + 1] * inv_m - c1 * u[3 * i + 1]);
       u[3 * i + 2] += half * (f[3 * i + 2] * inv_m - c2 * u[3 * i + 2]);
+      const double v2 = u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] + u[3 * i + 2] * u[3 * i + 2];
+      fastest2 = fastest2 > v2 ? fastest2 : v2;
     }
+    return fastest2;
   };
-  kick();
+  const double fastest = std::sqrt(kick());
   {
     const std::size_t n = p_.owned;
     double* s = p_.s.data()->data();
@@ -208,8 +213,18 @@ void DemSystem::step() {
       s[3 * i + 2] = PeriodicCell::wrap(s[3 * i + 2] + u[3 * i + 2] * k2);
     }
   }
-  for (int a = 0; a < 3; ++a) cell_.length[a] *= 1.0 + cell_.strain_rate[a] * dt_;
-  const NeighbourList::Excursions moved = list_.excursions(p_, cell_);  // one pass for both tests
+  double growth = 1.0, longest = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double factor = 1.0 + cell_.strain_rate[a] * dt_;
+    cell_.length[a] *= factor;
+    growth = std::max(growth, factor), longest = std::max(longest, cell_.length[a]);
+  }
+  // The list's tests (one pass for both) only when the displacement bounds cannot prove them passed: a grain moved
+  // at most |u| Δt (L_new/L_old) this step, plus the rounding of its reduced position (ulp(1)·L).
+  list_.advance_bounds(fastest * dt_ * growth * (1.0 + 1e-9) + 1e-15 * longest, growth);
+  NeighbourList::Excursions moved;
+  if (const auto bounded = list_.bounded(p_, cell_)) moved = *bounded;
+  else moved = list_.excursions(p_, cell_), list_.reset_bounds(moved);
   if (domain_->any(moved.stale)) {
     redistribute();
     compute_forces();

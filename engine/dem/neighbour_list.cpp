@@ -77,6 +77,7 @@ void NeighbourList::build(const DemParticles& p, const PeriodicCell& cell, doubl
   activate(p, cell);
   s_at_build_.assign(p.s.begin(), p.s.begin() + static_cast<std::ptrdiff_t>(p.owned));
   length_at_build_ = cell.length;
+  bound_build_ = 0.0;
   ++builds_;
 }
 
@@ -198,6 +199,7 @@ void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
   block_entries(active_, p.owned);
   s_at_active_.assign(p.s.begin(), p.s.end());
   length_at_active_ = cell.length;
+  bound_active_ = 0.0;
   ++activations_;
 }
 
@@ -283,6 +285,25 @@ NeighbourList::Excursions NeighbourList::excursions(const DemParticles& p, const
   }
   out.stale = excursion_of(build2, cell, length_at_build_) > skin_;
   out.owned_active2 = with_active ? active2 : INFINITY;
+  out.owned_build2 = build2;
+  return out;
+}
+
+std::optional<NeighbourList::Excursions> NeighbourList::bounded(const DemParticles& p, const PeriodicCell& cell) const {
+  if (s_at_build_.size() != p.owned || s_at_active_.size() < p.owned) return std::nullopt;
+  if (!(bound_build_ < INFINITY) || !(bound_active_ < INFINITY)) return std::nullopt;
+  // The bounds are inflated by 1e−6 and the thresholds shrunk by 1e−6 (far above the rounding of the exact
+  // maxima), so a test passed here passes on the exact values.
+  constexpr double kSlack = 1.0 + 1e-6;
+  const double build = bound_build_ * kSlack, active = bound_active_ * kSlack;
+  if (excursion_of(build * build, cell, length_at_build_) > skin_ / kSlack) return std::nullopt;
+  if (active_skin_ < skin_ &&
+      excursion_of(active * active, cell, length_at_active_) > active_skin_ * (1.0 - 1e-9) / kSlack)
+    return std::nullopt;
+  Excursions out;
+  out.stale = false;
+  out.owned_active2 = active * active;
+  out.owned_build2 = build * build;
   return out;
 }
 

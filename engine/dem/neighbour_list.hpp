@@ -23,6 +23,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "dem/dem_particles.hpp"
@@ -81,8 +82,25 @@ class NeighbourList {
   struct Excursions {
     bool stale = true;
     double owned_active2 = INFINITY;  ///< max |Δr|² of the owned grains since the last sort (∞: no sort to compare)
+    double owned_build2 = INFINITY;   ///< max |Δr|² of the owned grains since the build (∞: not measured)
   };
   Excursions excursions(const DemParticles& p, const PeriodicCell& cell) const;
+
+  /// Upper bounds of the two displacements excursions() measures (real units, current cell), carried from step to
+  /// step so that most steps need no pass over the grains: advance_bounds() after each drift (`step` ≥ the largest
+  /// displacement of an owned grain in it, `growth` ≥ the largest L_new/L_old), reset_bounds() after each measure;
+  /// a build or an active sort sets its bound to 0. While bounded() returns a value, both tests certainly pass on
+  /// the owned grains: it is excursions() with the exact maxima replaced by their bounds, so every decision taken
+  /// from it (stale, refresh_active, resort_certain) is the one the exact values give.
+  void advance_bounds(double step, double growth) {
+    bound_build_ = bound_build_ * growth + step, bound_active_ = bound_active_ * growth + step;
+  }
+  void reset_bounds(const Excursions& measured) {
+    bound_build_ = std::sqrt(measured.owned_build2), bound_active_ = std::sqrt(measured.owned_active2);
+    ++measures_;
+  }
+  std::uint64_t measures() const { return measures_; }  ///< reset_bounds() calls: the steps that needed the pass
+  std::optional<Excursions> bounded(const DemParticles& p, const PeriodicCell& cell) const;
   bool refresh_active(const DemParticles& p, const PeriodicCell& cell, const Excursions& owned);
   /// True when refresh_active(p, cell, owned) will re-sort whatever the ghosts did: its test already fails on the
   /// owned grains (a step then has no active pair to compute before the ghosts' refresh).
@@ -117,7 +135,8 @@ class NeighbourList {
   std::vector<Vec3> s_at_build_, s_at_active_;
   Vec3 length_at_build_{0, 0, 0}, length_at_active_{0, 0, 0};
   double max_radius_ = 0.0;
-  std::uint64_t builds_ = 0, activations_ = 0;
+  double bound_build_ = INFINITY, bound_active_ = INFINITY;  ///< see advance_bounds()
+  std::uint64_t builds_ = 0, activations_ = 0, measures_ = 0;
   std::vector<std::uint32_t> active_slot_;  // scratch: all_ slot → active_ slot (or kNone)
 };
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // DEM neighbour lists and contact forces: lists complete against brute force (binary 1:3 mixture), staleness
 // detection, the active pairs (every contact stays active as grains move; forces the same bits as over the whole
-// list), Newton's third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
+// list; the carried displacement bounds never below the exact maxima), Newton's third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
 // contact pressure P = 2√2 f / (d − h)², i.e. f = P (d − h)² / (2√2).
 #include <gtest/gtest.h>
 
@@ -182,6 +182,60 @@ TEST(NeighbourList, ActivePairsKeepEveryContactAndGiveTheWholeListsForces) {
   EXPECT_GT(resorts, 3u);  // the re-sort was exercised, not only the builds
   EXPECT_GT(checked, 120 * p.owned);
   std::printf("active pairs: %zu builds, %zu re-sorts\n", builds, resorts);
+}
+
+// The dynamics skip the lists' displacement pass while carried bounds prove both tests passed
+// (NeighbourList::bounded): a bound must never be below the exact maximum, so that every decision is unchanged.
+TEST(NeighbourList, DisplacementBoundsNeverUnderestimateAndSkipMostPasses) {
+  PeriodicCell cell;
+  DemParticles p = particles_from(dense_binary(), cell);
+  NeighbourList list(0.3, 0.05);
+  list.build(p, cell);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> kick(-4e-4, 4e-4);
+  std::size_t skipped = 0, measured = 0, resorts = 0, builds = 0;
+  for (int step = 0; step < 3000; ++step) {
+    const std::vector<Vec3> before = p.s;
+    for (std::size_t i = 0; i < p.owned; ++i)  // a random walk, and every fifth grain drifting along x
+      for (int a = 0; a < 3; ++a)
+        p.s[i][a] = PeriodicCell::wrap(p.s[i][a] + (kick(rng) + (a == 0 && i % 5 == 0 ? 2e-4 : 0.0)) / cell.length[a]);
+    double growth = 1.0, longest = 0.0, fastest = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double factor = 1.0 + (step % 7 == 0 ? -2e-5 : 1e-5) * (a + 1);
+      cell.length[a] *= factor;
+      growth = std::max(growth, factor), longest = std::max(longest, cell.length[a]);
+    }
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double d = PeriodicCell::image(p.s[i][a] - before[i][a]) * cell.length[a];
+        d2 += d * d;
+      }
+      fastest = std::max(fastest, std::sqrt(d2));
+    }
+    list.advance_bounds(fastest * (1.0 + 1e-9) + 1e-15 * longest, growth);  // as DemSystem::step
+    const NeighbourList::Excursions exact = list.excursions(p, cell);
+    if (const auto b = list.bounded(p, cell)) {
+      ++skipped;
+      ASSERT_FALSE(exact.stale) << "step " << step;
+      ASSERT_LE(exact.owned_build2, b->owned_build2) << "step " << step;
+      ASSERT_LE(exact.owned_active2, b->owned_active2) << "step " << step;
+      NeighbourList a = list, c = list;  // the re-sort decision from the bound is the exact one
+      ASSERT_EQ(a.refresh_active(p, cell, *b), c.refresh_active(p, cell, exact)) << "step " << step;
+      ASSERT_EQ(list.resort_certain(p, cell, *b), list.resort_certain(p, cell, exact)) << "step " << step;
+      resorts += list.refresh_active(p, cell, *b);
+    } else {
+      ++measured;
+      list.reset_bounds(exact);
+      if (exact.stale) list.build(p, cell), ++builds;
+      else resorts += list.refresh_active(p, cell, exact);
+    }
+  }
+  EXPECT_GT(builds, 0u);
+  EXPECT_GT(resorts, 3u);
+  EXPECT_GT(skipped, 4 * measured) << "the bounds should spare most passes";
+  std::printf("displacement bounds: %zu steps skipped the pass, %zu measured (%zu builds, %zu re-sorts)\n", skipped,
+              measured, builds, resorts);
 }
 
 TEST(ContactForces, NewtonsThirdLaw) {
