@@ -33,8 +33,9 @@ namespace phistar::engine::dem {
 /// Pair slots for the force kernel (see NeighbourList). Slot q is the pair (a[q], b[q]), gid_a < gid_b, with its
 /// constants set at the build (read in slot order instead of gathering both grains' radii and masses and dividing):
 /// r_a + r_b, √m_eff (m_eff = m_a m_b/(m_a + m_b)), r_eff = r_a r_b/(r_a + r_b). Slots [0, owned_a) have an owned
-/// a (in the whole list grouped by a; the active slots put the pairs of two owned grains first); the rest a ghost a. Owned grain i's full-list entries are [offset[i], offset[i + 1]) of
-/// `entry`, in partner-gid order, each a slot with kSideB set when i is the pair's b.
+/// a (in the whole list grouped by a; the active slots put the pairs of two owned grains first), the rest a ghost
+/// a. Owned grain i's full-list entries are [offset[i], offset[i + 1]) of `entry`, in partner-gid order, each a
+/// slot with kSideB set when i is the pair's b.
 struct PairSlots {
   static constexpr std::uint32_t kSideB = 1u << 31;
   std::vector<std::uint32_t> a, b;
