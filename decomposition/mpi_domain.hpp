@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-/// The DEM stage's Domain on MPI: grains owned by position (a Partition), ghosts exchanged as byte records.
+/// The DEM stage's Domain on MPI: grains owned by position (a Partition); migration and the ghost plan move byte
+/// records, the per-step refresh moves positions and velocities.
 /// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
 /// whose region is within its radius + reach); a refresh replays the plan with fresh positions and velocities.
 /// Cost per refresh: 48 bytes per ghost in two nonblocking messages (positions, velocities) to and from each rank
