@@ -227,7 +227,9 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
 #pragma GCC unroll 8
       for (std::size_t g = 0; g < G; ++g) {
         const std::uint32_t e = entry[g];
-        const double side = (e & NeighbourList::kSideB) ? 1.0 : -1.0;
+        // ±1 from arithmetic, not a select: GCC made the select a branch on the side bit, which is random (a
+        // mispredicted branch per few entries cost pass 2 twice its time at N = 35 k).
+        const double side = static_cast<double>(static_cast<int>(e >> 31) * 2 - 1);
         total[g] += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::element_aligned);
       }
     for (std::size_t g = 0; g < G; ++g) {

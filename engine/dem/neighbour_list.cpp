@@ -146,9 +146,12 @@ void block_entries(PairSlots& s, std::size_t owned) {
   std::vector<std::uint32_t>& order = s.block_grain;
   order.resize(owned);
   for (std::size_t i = 0; i < owned; ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-    return s.offset[x + 1] - s.offset[x] < s.offset[y + 1] - s.offset[y];
-  });
+  // By entry count within windows of storage order only: one global sort would sweep the pair forces once per
+  // count, out of cache at large N; windows keep the sweep spatial (the grains are stored along a Morton curve).
+  const auto entries = [&](std::uint32_t x) { return s.offset[x + 1] - s.offset[x]; };
+  for (std::size_t w = 0; w < owned; w += PairSlots::kSortWindow)
+    std::stable_sort(order.begin() + w, order.begin() + std::min(owned, w + PairSlots::kSortWindow),
+                     [&](std::uint32_t x, std::uint32_t y) { return entries(x) < entries(y); });
   order.resize((owned + G - 1) / G * G, PairSlots::kNoGrain);
   const auto zero = static_cast<std::uint32_t>(s.size());
   s.block_length.clear(), s.block_entry.clear();

@@ -48,10 +48,12 @@ struct PairSlots {
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> entry;
   /// The same entries laid out for the force kernel's per-grain sums (active pairs only): the owned grains in
-  /// blocks of kBlockGrains, ordered by entry count so that a block's lists are about as long; block β holds
+  /// blocks of kBlockGrains, ordered by entry count within each window of kSortWindow storage positions (so that a
+  /// block's lists are about as long, and the sums still sweep the pair forces in space order); block β holds
   /// grains block_grain[β·kBlockGrains + g] (kNoGrain pads the last block) and, for j < block_length[β], their
   /// j-th entries side by side in block_entry, the slot size() (a zero force) where a grain has fewer.
   static constexpr std::size_t kBlockGrains = 8;
+  static constexpr std::size_t kSortWindow = 1024;  // 512–2048 alike at N = 35 k; 128 slower (RESULTS.md)
   static constexpr std::uint32_t kNoGrain = ~0u;
   std::vector<std::uint32_t> block_grain, block_length, block_entry;
   std::size_t size() const { return a.size(); }

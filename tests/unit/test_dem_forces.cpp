@@ -238,6 +238,58 @@ TEST(NeighbourList, DisplacementBoundsNeverUnderestimateAndSkipMostPasses) {
               measured, builds, resorts);
 }
 
+// The per-grain sums read the active entries through blocks of kBlockGrains grains (PairSlots::block_entry): each
+// owned grain in exactly one block, its entries in its own (partner-gid) order, the zero slot where it has fewer
+// than its block's longest; grains sorted by entry count only within windows of kSortWindow storage positions, so
+// a block never joins grains from two windows (a global sort swept the pair forces out of cache at large N).
+TEST(NeighbourList, BlockLayoutHoldsEachGrainsEntriesOnceWithinItsWindow) {
+  const HardSphereState fcc = place_fcc(binary_composition(4000, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
+  PeriodicCell cell;
+  DemParticles p = particles_from(fcc, cell);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> radius(0.48, 0.515);  // 0–12 touching neighbours per grain
+  for (double& r : p.radius) r = radius(rng);
+  NeighbourList list(0.2, 0.01);
+  list.build(p, cell);
+  const PairSlots& act = list.active();
+  constexpr std::size_t G = PairSlots::kBlockGrains, W = PairSlots::kSortWindow;
+  ASSERT_GT(p.owned, 3 * W);  // several windows
+  ASSERT_EQ(act.block_grain.size(), act.block_length.size() * G);
+  const auto count = [&](std::uint32_t i) { return act.offset[i + 1] - act.offset[i]; };
+  std::vector<int> seen(p.owned, 0);
+  std::set<std::size_t> counts;
+  std::size_t at = 0, padding = 0;
+  for (std::size_t block = 0; block < act.block_length.size(); ++block) {
+    std::size_t longest = 0, window = ~std::size_t{0};
+    for (std::size_t g = 0; g < G; ++g) {
+      const std::uint32_t i = act.block_grain[G * block + g];
+      if (i == PairSlots::kNoGrain) {
+        ASSERT_EQ(block + 1, act.block_length.size()) << "padding grains only in the last block";
+        continue;
+      }
+      ASSERT_LT(i, p.owned);
+      ++seen[i], counts.insert(count(i)), longest = std::max(longest, count(i));
+      if (window == ~std::size_t{0}) window = i / W;
+      EXPECT_EQ(i / W, window) << "block " << block << " joins two windows";
+    }
+    ASSERT_EQ(act.block_length[block], longest) << "block " << block;
+    for (std::size_t j = 0; j < longest; ++j, at += G)
+      for (std::size_t g = 0; g < G; ++g) {
+        const std::uint32_t i = act.block_grain[G * block + g];
+        const bool has = i != PairSlots::kNoGrain && j < count(i);
+        ASSERT_EQ(act.block_entry[at + g], has ? act.entry[act.offset[i] + j] : static_cast<std::uint32_t>(act.size()))
+            << "block " << block << ", row " << j << ", lane " << g;
+        padding += !has;
+      }
+  }
+  EXPECT_EQ(at, act.block_entry.size());
+  for (std::size_t i = 0; i < p.owned; ++i) ASSERT_EQ(seen[i], 1) << "grain " << i;
+  EXPECT_GT(counts.size(), 5u);                        // the counts do vary, so the sort has work to do
+  EXPECT_LT(padding, act.entry.size() / 10);           // sorted within windows: blocks of about equal lists
+  std::printf("block layout: %zu entries, %zu padding slots, %zu distinct counts\n", act.entry.size(), padding,
+              counts.size());
+}
+
 TEST(ContactForces, NewtonsThirdLaw) {
   PeriodicCell cell;
   DemParticles p = particles_from(dense_binary(), cell);
