@@ -234,6 +234,12 @@ void Communicator::start_exchange(std::span<const std::byte> send, const std::ve
     }
 }
 
+void Communicator::start_any(const int& in, int& out, PendingExchange& pending) const {
+  if (!pending.requests_) pending.requests_ = std::make_unique<PendingExchange::Requests>();
+  pending.requests_->list.emplace_back();
+  MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_LOR, as_comm(comm_), &pending.requests_->list.back());
+}
+
 std::vector<double> Communicator::allgather(const std::vector<double>& mine) const {
   int n = as_count(mine.size());
   std::vector<int> counts(size_), displ(size_);

@@ -72,6 +72,9 @@ class Communicator {
   double max(double value) const;
   double min(double value) const;
   bool any(bool value) const;
+  /// any() begun without waiting (MPI_Iallreduce): `out` holds the answer once `pending` has finished; `in` and
+  /// `out` must stay alive until then. Collective, in the same order as the other collectives.
+  void start_any(const int& in, int& out, PendingExchange& pending) const;
   /// Personalised exchange: send[send_offset[r] .. send_offset[r + 1]) goes to rank r; returns what every rank
   /// sent here, concatenated in rank order, with recv_offset filled (size() + 1 entries).
   std::vector<std::byte> exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,

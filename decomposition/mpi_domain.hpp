@@ -34,6 +34,8 @@ class MpiDomain final : public engine::dem::Domain {
   double max(double value) override { return comm_.max(value); }
   double min(double value) override { return comm_.min(value); }
   bool any(bool value) override { return comm_.any(value); }
+  void start_any(bool value) override { any_in_ = value, comm_.start_any(any_in_, any_out_, any_); }
+  bool finish_any() override { return any_.finish(), any_out_ != 0; }
   std::vector<double> allgather(const std::vector<double>& mine) override { return comm_.allgather(mine); }
   void broadcast(std::span<double> values) override { comm_.broadcast(values, 0); }
   int rank() const override { return comm_.rank(); }
@@ -55,6 +57,8 @@ class MpiDomain final : public engine::dem::Domain {
   std::size_t first_ghost_ = 0;
   std::vector<engine::Vec3> send_motion_;  ///< the refresh's gathered s then u, kept between steps
   PendingExchange refresh_;
+  PendingExchange any_;  ///< start_any()'s reduction; any_in_, any_out_ its buffers
+  int any_in_ = 0, any_out_ = 0;
 };
 
 }  // namespace phistar::decomposition

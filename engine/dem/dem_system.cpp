@@ -225,20 +225,27 @@ void DemSystem::step() {
   NeighbourList::Excursions moved;
   if (const auto bounded = list_.bounded(p_, cell_)) moved = *bounded;
   else moved = list_.excursions(p_, cell_), list_.reset_bounds(moved);
-  if (domain_->any(moved.stale)) {
-    redistribute();
-    compute_forces();
+  // Whether any rank's list is stale travels while the step goes on as if none were (a rebuild comes once in
+  // hundreds of steps): every rank takes part in the ghost refresh either way, so the messages always match, and
+  // a rebuild discards what was computed. The same decisions as a blocking any() before the refresh.
+  domain_->start_any(moved.stale);
+  const auto rebuild = [this] { redistribute(), compute_forces(); };
+  if (moved.stale) {
+    domain_->refresh_ghosts(p_);
+    domain_->finish_any();
+    rebuild();
   } else if (list_.resort_certain(p_, cell_, moved)) {  // (local: the forces are the same bits whenever it re-sorts)
     domain_->refresh_ghosts(p_);
-    list_.refresh_active(p_, cell_, moved);
-    compute_forces();
+    if (domain_->finish_any()) rebuild();
+    else list_.refresh_active(p_, cell_, moved), compute_forces();
   } else {
     // The pairs of two owned grains read no ghost: computed while the ghosts' copies travel.
     ContactForces started(p_, cell_, list_, options_.law, SumScales::from(sums_));
     domain_->start_refresh(p_);
     started.owned_pairs([this] { domain_->progress_refresh(); });
     domain_->finish_refresh(p_);
-    if (list_.refresh_active(p_, cell_, moved)) compute_forces();  // a ghost's motion re-sorted: new slots
+    if (domain_->finish_any()) rebuild();
+    else if (list_.refresh_active(p_, cell_, moved)) compute_forces();  // a ghost's motion re-sorted: new slots
     else compute_forces(&started);
   }
   update_strain_rates();

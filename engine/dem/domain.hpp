@@ -50,6 +50,11 @@ class Domain {
   virtual double max(double value) = 0;
   virtual double min(double value) = 0;
   virtual bool any(bool value) = 0;
+  /// any(value) in two halves, so that the step can go on while the answer travels: start_any() on every rank,
+  /// then finish_any() returns the global answer. One at a time; between the two, no other collective call
+  /// (start_refresh/finish_refresh are fine). By default the reduction runs, blocking, in finish_any().
+  virtual void start_any(bool value) { started_any_ = value; }
+  virtual bool finish_any() { return any(started_any_); }
   /// Concatenation of every rank's values, in rank order, on every rank.
   virtual std::vector<double> allgather(const std::vector<double>& mine) = 0;
   /// Copies the first rank's values to every rank.
@@ -57,6 +62,9 @@ class Domain {
 
   virtual int rank() const = 0;
   virtual int ranks() const = 0;
+
+ private:
+  bool started_any_ = false;  ///< the default start_any's value
 };
 
 /// One process owning the whole cell: no ghosts, reductions are identities.
@@ -72,6 +80,7 @@ class SerialDomain final : public Domain {
   double max(double value) override { return value; }
   double min(double value) override { return value; }
   bool any(bool value) override { return value; }
+  // (start_any/finish_any: the default, any() here being the identity)
   std::vector<double> allgather(const std::vector<double>& mine) override { return mine; }
   void broadcast(std::span<double>) override {}
   int rank() const override { return 0; }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // On exactly 2 ranks: rank 0 parses the job and seeds; the job text and the seeded state reach rank 1 bit for
 // bit, and rank 1 resolves the same job from the text (what `phistar run` will rely on before the scatter); the
-// nonblocking exchange of the ghost refresh delivers what the collective one does.
+// nonblocking exchange of the ghost refresh delivers what the collective one does, and the started any() of the
+// step's staleness vote answers what the blocking one does, with a refresh in flight beside it.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -73,5 +74,27 @@ TEST(Communicator, StartedExchangesDeliverWhatTheBlockingOneDoes) {
     }
     pending.finish();  // a no-op once test() said done
     EXPECT_EQ(comm.sum(static_cast<std::int64_t>(received != expected)), 0) << "round " << round;
+  }
+}
+
+TEST(Communicator, StartedAnyAnswersWhatTheBlockingOneDoesBesideAnExchange) {
+  // Every pattern of votes over the ranks (2 ranks: 4 patterns), as DemSystem::step uses it: the vote started,
+  // then a point-to-point exchange started and finished, then the vote finished.
+  const auto comm = decomposition::Communicator::world();
+  const int me = comm.rank(), ranks = comm.size();
+  std::vector<std::size_t> offset(ranks + 1);
+  for (int r = 0; r <= ranks; ++r) offset[r] = 64 * static_cast<std::size_t>(r);
+  std::vector<std::byte> send(offset[ranks], static_cast<std::byte>(me + 1)), recv(offset[ranks]);
+  decomposition::PendingExchange vote, refresh;
+  for (int pattern = 0; pattern < (1 << ranks); ++pattern) {
+    const bool mine = (pattern >> me) & 1;
+    int in = mine, out = -1;
+    comm.start_any(in, out, vote);
+    comm.start_exchange(send, offset, recv, offset, refresh);
+    refresh.finish();
+    vote.finish();
+    EXPECT_EQ(out != 0, pattern != 0) << "pattern " << pattern;
+    EXPECT_EQ(out != 0, comm.any(mine)) << "pattern " << pattern;
+    for (int r = 0; r < ranks; ++r) EXPECT_EQ(recv[offset[r]], static_cast<std::byte>(r + 1));
   }
 }
