@@ -20,6 +20,11 @@ inline double wrap(double d, double box, double half) {
   if (d < -half) return d + box;
   return d;
 }
+/// wrap() without branches, for loops whose pairs cross the box edge at random: d − box·{1, 0, −1}, the same
+/// value as wrap() for every d (x − (+0) = x, −0 included).
+inline double wrap_arithmetic(double d, double box, double half) {
+  return d - box * static_cast<double>(static_cast<int>(d > half) - static_cast<int>(d < -half));
+}
 }  // namespace
 
 JammedError::JammedError(double phi_now, double z, double target)
@@ -231,7 +236,7 @@ void EventDrivenMd::rebuild_grid(std::size_t k) {
 }
 
 void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
-  const double ci[3] = {cx_[i], cy_[i], cz_[i]};
+  const double ci[3] = {cx_[i], cy_[i], cz_[i]}, shell_i = shell_[i];
   constexpr int kMaxSpan = 64;
   for (const Grid& g : grids_) {
     if (g.cells.empty()) continue;
@@ -265,13 +270,16 @@ void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
         const int row = (cell[0][a] * g.n + cell[1][b]) * g.n;
         for (int c = 0; c < span; ++c) {
           if (ab + gap2[2][c] > range2) continue;
+          // One branch per candidate, on the answer (the eligibility tests and the wrap are arithmetic: each
+          // was a branch taken at random, on the side of i a candidate's index falls or of the box edge).
           for (const Grid::Entry& e : g.cells[row + cell[2][c]]) {
             const std::uint32_t j = e.id;
-            if (j == i || (only_higher && j < i)) continue;
-            const double dx = wrap(e.x - ci[0], box_, half_box_), dy = wrap(e.y - ci[1], box_, half_box_),
-                         dz = wrap(e.z - ci[2], box_, half_box_);
-            const double reach_ij = shell_[i] + e.shell;
-            if (dx * dx + dy * dy + dz * dz < reach_ij * reach_ij) {
+            const bool eligible = (j != i) & (!only_higher | (j > i));
+            const double dx = wrap_arithmetic(e.x - ci[0], box_, half_box_),
+                         dy = wrap_arithmetic(e.y - ci[1], box_, half_box_),
+                         dz = wrap_arithmetic(e.z - ci[2], box_, half_box_);
+            const double reach_ij = shell_i + e.shell;
+            if (eligible & (dx * dx + dy * dy + dz * dz < reach_ij * reach_ij)) {
               nbr_[i].push_back(j);
               nbr_[j].push_back(static_cast<std::uint32_t>(i));
             }
