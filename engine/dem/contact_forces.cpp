@@ -229,6 +229,7 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
         const std::uint32_t e = entry[g];
         // ±1 from arithmetic, not a select: GCC made the select a branch on the side bit, which is random (a
         // mispredicted branch per few entries cost pass 2 twice its time at N = 35 k).
+        static_assert(NeighbourList::kSideB == 1u << 31, "the side is the top bit");
         const double side = static_cast<double>(static_cast<int>(e >> 31) * 2 - 1);
         total[g] += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::element_aligned);
       }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // DEM neighbour lists and contact forces: lists complete against brute force (binary 1:3 mixture), staleness
 // detection, the active pairs (every contact stays active as grains move; forces the same bits as over the whole
-// list; the carried displacement bounds never below the exact maxima), Newton's third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
+// list; the carried displacement bounds never below the exact maxima; the per-grain sums' block layout), Newton's
+// third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
 // contact pressure P = 2√2 f / (d − h)², i.e. f = P (d − h)² / (2√2).
 #include <gtest/gtest.h>
 
