@@ -187,6 +187,11 @@ struct PendingExchange::Requests {
   std::vector<MPI_Request> list;
 };
 
+PendingExchange::Requests& PendingExchange::requests() {
+  if (!requests_) requests_ = std::make_unique<Requests>();  // (a moved-from object has none)
+  return *requests_;
+}
+
 PendingExchange::PendingExchange() : requests_(std::make_unique<Requests>()) {}
 PendingExchange::PendingExchange(PendingExchange&&) noexcept = default;
 PendingExchange& PendingExchange::operator=(PendingExchange&& other) noexcept {
@@ -216,8 +221,7 @@ bool PendingExchange::test() {
 void Communicator::start_exchange(std::span<const std::byte> send, const std::vector<std::size_t>& send_offset,
                                   std::span<std::byte> recv, const std::vector<std::size_t>& recv_offset,
                                   PendingExchange& pending) const {
-  if (!pending.requests_) pending.requests_ = std::make_unique<PendingExchange::Requests>();
-  std::vector<MPI_Request>& list = pending.requests_->list;
+  std::vector<MPI_Request>& list = pending.requests().list;
   constexpr int kTag = 0x5048;  // the messages between two ranks are matched in the order they were started
   const MPI_Comm c = as_comm(comm_);
   // Receives first, so that a message finds its buffer posted.
@@ -235,9 +239,9 @@ void Communicator::start_exchange(std::span<const std::byte> send, const std::ve
 }
 
 void Communicator::start_any(const int& in, int& out, PendingExchange& pending) const {
-  if (!pending.requests_) pending.requests_ = std::make_unique<PendingExchange::Requests>();
-  pending.requests_->list.emplace_back();
-  MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_LOR, as_comm(comm_), &pending.requests_->list.back());
+  std::vector<MPI_Request>& list = pending.requests().list;
+  list.emplace_back();
+  MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_LOR, as_comm(comm_), &list.back());
 }
 
 std::vector<double> Communicator::allgather(const std::vector<double>& mine) const {

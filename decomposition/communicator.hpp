@@ -41,6 +41,7 @@ class PendingExchange {
  private:
   friend class Communicator;
   struct Requests;  // MPI_Requests, kept out of this header (no mpi.h here)
+  Requests& requests();  ///< made on first use (for Communicator's start_* calls)
   std::unique_ptr<Requests> requests_;
 };
 
