@@ -29,6 +29,16 @@ inline double collision_time(double rv, double rr, double vv, double sigma, doub
   return (q + B) / (-A);            // A < 0 here; equal to C / (q - B) without the cancellation of q - B
 }
 
+/// collision_time() from B = r·v − σ0 a, C = r² − σ0² and A = v² − a², without a branch: the same operations on
+/// the same operands, the case chosen by selects, so the same bits for every input — for loops over many pairs
+/// whose cases fall at random (a mispredicted branch costs more than the arithmetic of every case).
+inline double collision_time_of(double B, double C, double A) {
+  const double D = B * B - A * C;
+  const double q = std::sqrt(D > 0.0 ? D : 0.0);  // √D where it is used (D ≥ 0)
+  const double root = (B < 0.0 ? C : q + B) / (B < 0.0 ? q - B : -A);
+  return C <= 0.0 ? (B < 0.0 ? 0.0 : kNever) : ((B >= 0.0 && A >= 0.0) || D < 0.0 ? kNever : root);
+}
+
 /// Time until a sphere of radius r0 growing at rate ar, displaced p from its shell centre with velocity v, touches
 /// the shell of radius R from inside: |p + v t| = (R − r0) − ar t. Returns 0 if it already does.
 inline double shell_exit_time(double pv, double pp, double vv, double room, double ar) {

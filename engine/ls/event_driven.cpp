@@ -124,26 +124,40 @@ void EventDrivenMd::predict(std::size_t i) {
   double best = shell_exit_time(px * vxi + py * vyi + pz * vzi, px * px + py * py + pz * pz,
                                 vxi * vxi + vyi * vyi + vzi * vzi, shell_[i] - half_bi * s, half_bi * g_);
   std::int32_t partner = kShellEvent;
-  for (const std::uint32_t j : nbr_[i]) {
-    const double dtj = now_ - p_[j].t;
-    double dx = p_[j].x + p_[j].vx * dtj - xi, dy = p_[j].y + p_[j].vy * dtj - yi, dz = p_[j].z + p_[j].vz * dtj - zi;
-    dx = wrap(dx, box_, half_box_);
-    dy = wrap(dy, box_, half_box_);
-    dz = wrap(dz, box_, half_box_);
-    const double dvx = p_[j].vx - vxi, dvy = p_[j].vy - vyi, dvz = p_[j].vz - vzi;
-    const double half_sum = half_bi + p_[j].half_base;
-    const double sigma = half_sum * s, a = half_sum * g_;
+  // Two passes: every neighbour's collision time across vector lanes (collision_time_of: the same bits as
+  // collision_time without its random branches), then the earliest in list order with the pruning test, which
+  // depends on the running best — a pair it prunes is never computed by a scalar search either, so round-off and
+  // ties pick the same partner as one.
+  const std::uint32_t* nbr = nbr_[i].data();
+  const std::size_t m = nbr_[i].size();
+  if (lane_.size() < 4 * m) lane_.resize(4 * m + 64);
+  double* lane_t = lane_.data();
+  double* lane_b = lane_t + m;
+  double* lane_c = lane_b + m;
+  double* lane_a = lane_c + m;
+  const Body* body = p_.data();
+  const double box = box_, half_box = half_box_, now = now_, g = g_;
+#pragma omp simd
+  for (std::size_t k = 0; k < m; ++k) {
+    const Body& pj = body[nbr[k]];
+    const double dtj = now - pj.t;
+    const double dx = wrap_arithmetic(pj.x + pj.vx * dtj - xi, box, half_box);
+    const double dy = wrap_arithmetic(pj.y + pj.vy * dtj - yi, box, half_box);
+    const double dz = wrap_arithmetic(pj.z + pj.vz * dtj - zi, box, half_box);
+    const double dvx = pj.vx - vxi, dvy = pj.vy - vyi, dvz = pj.vz - vzi;
+    const double half_sum = half_bi + pj.half_base;
+    const double sigma = half_sum * s, a = half_sum * g;
     const double rv = dx * dvx + dy * dvy + dz * dvz;
     const double vv = dvx * dvx + dvy * dvy + dvz * dvz;
-    const double B = rv - sigma * a;
-    const bool outruns_growth = vv >= a * a;
-    if (B >= 0.0 && outruns_growth) continue;  // receding faster than growth: never
     const double rr = dx * dx + dy * dy + dz * dz;
-    const double C = rr - sigma * sigma;
-    // With A ≥ 0 the quadratic is convex, so its root lies beyond C / (−2B): skip pairs that cannot beat best.
-    if (outruns_growth && C > 0.0 && C >= -2.0 * B * best) continue;
-    const double t = collision_time(rv, rr, vv, sigma, a);
-    if (t < best) best = t, partner = static_cast<std::int32_t>(j);
+    const double B = rv - sigma * a, C = rr - sigma * sigma, A = vv - a * a;  // collision_time's
+    lane_t[k] = collision_time_of(B, C, A), lane_b[k] = B, lane_c[k] = C, lane_a[k] = A;
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    // A ≥ 0: the pair outruns the growth; with C > 0 the quadratic is convex and its root lies beyond C / (−2B),
+    // so a pair that cannot beat best is skipped (receding ones, B ≥ 0, have t = kNever).
+    if (lane_a[k] >= 0.0 && lane_c[k] > 0.0 && lane_c[k] >= -2.0 * lane_b[k] * best) continue;
+    if (lane_t[k] < best) best = lane_t[k], partner = static_cast<std::int32_t>(nbr[k]);
   }
   partner_[i] = partner;
   if (partner != kShellEvent) partner_count_[i] = count_[partner];

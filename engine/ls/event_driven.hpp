@@ -135,6 +135,7 @@ class EventDrivenMd {
   // neighbour shells
   std::vector<double> cx_, cy_, cz_, shell_;
   std::vector<std::vector<std::uint32_t>> nbr_;
+  std::vector<double> lane_;  ///< predict()'s per-neighbour scratch (t, B, C, A)
   std::vector<Grid> grids_;
   std::vector<std::int32_t> cell_, slot_;  ///< where each particle's entry sits in its species' grid
   // events

@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MIT
-// Analytic contact times of the event-driven stage (collision_time.hpp).
+// Analytic contact times of the event-driven stage (collision_time.hpp), and the branch-free form's bits equal to
+// the branching one's over every case.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "ls/collision_time.hpp"
 
 using phistar::engine::collision_time;
+using phistar::engine::collision_time_of;
 using phistar::engine::kNever;
 using phistar::engine::shell_exit_time;
 
@@ -78,6 +82,33 @@ TEST(CollisionTime, NoCancellationForTinyGap) {
   // Gap 1e-12 closed at speed 1: the naive formula loses every digit; the stable one keeps ~all.
   const double r[3] = {1.0 + 1e-12, 0, 0}, v[3] = {-1, 0, 0};
   EXPECT_NEAR(ct(r, v, 1.0, 0.0), 1e-12, 1e-16);
+}
+
+TEST(CollisionTime, BranchFreeFormGivesTheSameBitsInEveryCase) {
+  // Random pairs around contact (overlapped or not, closing or opening, growth faster or slower than the relative
+  // speed, near misses with D < 0), exact zeros, a touching pair and a tiny gap: the predictions must agree to the bit.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::int64_t cases[5] = {0, 0, 0, 0, 0};  // C ≤ 0, receding, near miss, B < 0 root, B ≥ 0 root (growth)
+  std::int64_t differ = 0;
+  auto check = [&](double rv, double rr, double vv, double sigma, double a) {
+    const double B = rv - sigma * a, C = rr - sigma * sigma, A = vv - a * a;
+    const double want = collision_time(rv, rr, vv, sigma, a), got = collision_time_of(B, C, A);
+    differ += std::memcmp(&want, &got, sizeof want) != 0;
+    const double D = B * B - A * C;
+    ++cases[C <= 0.0 ? 0 : (B >= 0.0 && A >= 0.0) ? 1 : D < 0.0 ? 2 : B < 0.0 ? 3 : 4];
+  };
+  for (int k = 0; k < 200000; ++k) {
+    const double r[3] = {1.0 + 0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)}, v[3] = {u(rng), u(rng), u(rng)};
+    const double sigma = 1.0 + 0.1 * u(rng), a = k % 3 == 0 ? 0.0 : std::abs(u(rng));
+    check(dot(r, v), dot(r, r), dot(v, v), sigma, a);
+  }
+  check(0.0, 1.0, 0.0, 1.0, 0.0);           // touching, at rest
+  check(-1.0, 1.0 + 2e-12, 1.0, 1.0, 0.0);  // tiny gap, closing
+  check(0.0, 4.0, 0.0, 1.0, 0.0);           // apart, at rest: never
+  check(0.0, 4.0, 0.0, 1.0, 0.5);           // apart, at rest, growing
+  EXPECT_EQ(differ, 0);
+  for (const auto n : cases) EXPECT_GT(n, 100) << "a case the random pairs did not reach";
 }
 
 TEST(ShellExit, StraightLineAndGrowth) {
