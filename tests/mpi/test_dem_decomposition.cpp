@@ -5,11 +5,13 @@
 //  - migration: after many steps of moving grains every global id is owned exactly once;
 //  - the same forces and global sums, bitwise, for the same configuration, also when computed in two parts
 //    around the ghost refresh (the first reading no ghost);
+//  - the ghost refresh copies the owners' current positions and velocities, bit for bit;
 //  - the same trajectory, bitwise (positions, velocities, cell), over steps that migrate grains.
 // Checks are reduced over ranks so that rank 0's report covers both.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -110,6 +112,40 @@ TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
     EXPECT_EQ(world.sum(ghost_also_owned), 0);
     EXPECT_EQ(world.sum(listed), world.sum(expected));
     if (!single) EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
+  }
+}
+
+TEST(Decomposition, GhostRefreshCopiesTheOwnersCurrentValues) {
+  const auto world = Communicator::world();
+  for (const auto& layout : two_rank_layouts()) {
+    SCOPED_TRACE(layout.name);
+    PeriodicCell cell;
+    DemParticles p = particles_from(on_first_rank(world), cell);
+    cell.length = {dense_binary().box, dense_binary().box, dense_binary().box};
+    decomposition::MpiDomain domain(world, layout.partition);
+    domain.redistribute(p, cell, 1.5 + 0.3);
+    // New owned values, a function of the gid; after one refresh every ghost must hold its owner's bits.
+    const auto moved = [](std::int64_t gid, int a) { return 1e-3 * std::sin(1.0 + 0.37 * static_cast<double>(gid) + a); };
+    for (std::size_t i = 0; i < p.owned; ++i)
+      for (int a = 0; a < 3; ++a) p.s[i][a] = PeriodicCell::wrap(p.s[i][a] + moved(p.gid[i], a)), p.u[i][a] = moved(p.gid[i], a + 3);
+    std::vector<double> mine;  // gid, s, u of each owned grain, gathered on every rank
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      mine.push_back(static_cast<double>(p.gid[i]));
+      for (int a = 0; a < 3; ++a) mine.push_back(p.s[i][a]);
+      for (int a = 0; a < 3; ++a) mine.push_back(p.u[i][a]);
+    }
+    const std::vector<double> all = world.allgather(mine);
+    std::map<std::int64_t, std::size_t> at;
+    for (std::size_t k = 0; k < all.size(); k += 7) at[static_cast<std::int64_t>(all[k])] = k;
+    domain.start_refresh(p);
+    domain.finish_refresh(p);
+    std::int64_t wrong = 0;
+    for (std::size_t g = p.owned; g < p.size(); ++g) {
+      const std::size_t k = at.at(p.gid[g]);
+      wrong += differ(&p.s[g], &all[k + 1], sizeof(Vec3)) + differ(&p.u[g], &all[k + 4], sizeof(Vec3));
+    }
+    EXPECT_EQ(world.sum(wrong), 0);
+    EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
   }
 }
 
