@@ -155,7 +155,7 @@ void EventDrivenMd::predict(std::size_t i) {
   }
   for (std::size_t k = 0; k < m; ++k) {
     // A ≥ 0: the pair outruns the growth; with C > 0 the quadratic is convex and its root lies beyond C / (−2B),
-    // so a pair that cannot beat best is skipped (receding ones, B ≥ 0, have t = kNever).
+    // so a pair that cannot beat best is skipped (one receding faster than the growth has t = kNever anyway).
     if (lane_a[k] >= 0.0 && lane_c[k] > 0.0 && lane_c[k] >= -2.0 * lane_b[k] * best) continue;
     if (lane_t[k] < best) best = lane_t[k], partner = static_cast<std::int32_t>(nbr[k]);
   }
