@@ -239,9 +239,11 @@ void EventDrivenMd::rebuild_grid(std::size_t k) {
   g.max_shell = 0.0;
   for (std::size_t i = 0; i < n_; ++i)
     if (static_cast<std::size_t>(species_[i]) == k) g.max_shell = std::max(g.max_shell, shell_[i]);
-  // Cells of one shell radius (searched ±2, corners skipped) scan ~40 % less volume than cells of one shell
-  // diameter (±1). 5 % head-room so that growth does not force a rebuild at the next shell event.
-  g.n = std::max(1, static_cast<int>(std::floor(box_ / (g.max_shell * 1.05))));
+  // Cells of one shell diameter, searched ±1 (27 cells): cells of one radius searched ±2 (corners skipped) scan
+  // ~40 % less volume, but visit ~3× more cells, and a visited cell's two dependent loads cost more than the
+  // candidates saved (bench_ls +9–12 %, RESULTS.md, ninth session). 5 % head-room so that growth does not force
+  // a rebuild at the next shell event.
+  g.n = std::max(1, static_cast<int>(std::floor(box_ / (2.0 * g.max_shell * 1.05))));
   g.cell = box_ / g.n;
   g.cells.assign(static_cast<std::size_t>(g.n) * g.n * g.n, {});
   for (std::size_t i = 0; i < n_; ++i)
@@ -337,7 +339,7 @@ void EventDrivenMd::rebuild_shell(std::size_t i) {
   shell_[i] = 0.5 * base_[i] * scale_at(now_) + skin_now();
   grid_insert(i);
   Grid& g = grids_[species_[i]];
-  if (g.max_shell > g.cell) rebuild_grid(static_cast<std::size_t>(species_[i]));
+  if (2.0 * g.max_shell > g.cell) rebuild_grid(static_cast<std::size_t>(species_[i]));  // keep the ±1 search
   link_neighbours_of(i, false);
   ++counters_.shell_rebuilds;
 }
