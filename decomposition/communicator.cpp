@@ -46,7 +46,12 @@ void sum_fixed(void* in, void* inout, int* len, MPI_Datatype*) {
 }
 }  // namespace
 
+void set_transport_defaults() {
+  setenv("OMPI_MCA_btl_vader_eager_limit", "32768", 0);  // 0: keep a value already set
+}
+
 MpiSession::MpiSession(int* argc, char*** argv) {
+  set_transport_defaults();
   int provided = 0;
   if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
     throw std::runtime_error("MPI_Init_thread failed");

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # LAMMPS side of the phistar DEM throughput benchmark (issue #3); see README.md in this folder.
 # Usage: bench/lammps/run.sh DATAFILE STEPS RANKS [extra lmp arguments, e.g. -var skin 0.25 -var dampmodel tsuji]
-# Env:   LMP (LAMMPS executable, default: first of lmp lmp_stable lmp_mpi lmp_serial on PATH)
+# Env:   LMP (LAMMPS executable, default: first of lmp lmp_stable lmp_mpi lmp_serial on PATH),
+#        OMPI_MCA_btl_vader_eager_limit (default 32768, as phistar sets it for itself)
 #        MPIRUN (default mpirun), LOGDIR (where the LAMMPS logs are kept, default a fresh mktemp -d)
 # Prints: lammps N=... ranks=... steps=... loop=... s  X particle-steps/s  (Y per rank)
 #         plus LAMMPS's neighbour statistics and a unique-pair count comparable with phistar's list entries/grain.
@@ -26,6 +27,9 @@ fi
 logdir=${LOGDIR:-$(mktemp -d /tmp/lammps_bench.XXXXXX)}
 mkdir -p "$logdir"
 export OMP_NUM_THREADS=1
+# The shared-memory transport setting phistar makes for itself before MPI_Init (decomposition/communicator.hpp:
+# eager messages up to 32 KB), so that both codes time the same MPI; a value already set wins, as for phistar.
+export OMPI_MCA_btl_vader_eager_limit=${OMPI_MCA_btl_vader_eager_limit:-32768}
 if [ "$(id -u)" = 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi

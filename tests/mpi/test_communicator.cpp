@@ -2,10 +2,13 @@
 // On exactly 2 ranks: rank 0 parses the job and seeds; the job text and the seeded state reach rank 1 bit for
 // bit, and rank 1 resolves the same job from the text (what `phistar run` will rely on before the scatter); the
 // nonblocking exchange of the ghost refresh delivers what the collective one does, and the started any() of the
-// step's staleness vote answers what the blocking one does, with a refresh in flight beside it.
+// step's staleness vote answers what the blocking one does, with a refresh in flight beside it; the transport
+// defaults are set before MPI_Init unless the user set them.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "communicator.hpp"
 #include "job.hpp"
@@ -29,6 +32,20 @@ growth_rate = 0.05
 }
 
 TEST(Communicator, HasTwoRanks) { EXPECT_EQ(decomposition::Communicator::world().size(), 2); }
+
+TEST(Communicator, TransportDefaultsKeepTheUsersValue) {
+  const char* name = "OMPI_MCA_btl_vader_eager_limit";
+  const char* at_start = std::getenv(name);
+  ASSERT_NE(at_start, nullptr) << "MpiSession sets it before MPI_Init";
+  const std::string kept = at_start;
+  setenv(name, "65536", 1);
+  decomposition::set_transport_defaults();
+  EXPECT_STREQ(std::getenv(name), "65536");  // the user's value wins
+  unsetenv(name);
+  decomposition::set_transport_defaults();
+  EXPECT_STREQ(std::getenv(name), "32768");
+  setenv(name, kept.c_str(), 1);
+}
 
 TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
   const auto comm = decomposition::Communicator::world();
