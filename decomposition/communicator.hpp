@@ -20,7 +20,7 @@ namespace phistar::decomposition {
 /// applies them before MPI_Init; the user's own value always wins). Open MPI's shared-memory transport (vader)
 /// sends messages up to 32 KB eagerly instead of by a rendezvous (its default is 4 KB): the ghost refresh of a
 /// few thousand grains per rank is one message of that size per neighbour per step (B10 on 2 ranks −8 %, N = 2916
-/// +8 % particle-steps/s; RESULTS.md, ninth session). 32 KB is vader's default fragment size, so no larger
+/// +8–14 % particle-steps/s; RESULTS.md, ninth session). 32 KB is vader's default fragment size, so no larger
 /// buffers are allocated. Other MPI libraries ignore the variable.
 void set_transport_defaults();
 

@@ -241,7 +241,7 @@ void EventDrivenMd::rebuild_grid(std::size_t k) {
     if (static_cast<std::size_t>(species_[i]) == k) g.max_shell = std::max(g.max_shell, shell_[i]);
   // Cells of one shell diameter, searched ±1 (27 cells): cells of one radius searched ±2 (corners skipped) scan
   // ~40 % less volume, but visit ~3× more cells, and a visited cell's two dependent loads cost more than the
-  // candidates saved (bench_ls +9–12 %, RESULTS.md, ninth session). 5 % head-room so that growth does not force
+  // candidates saved (bench_ls +9–13 %, RESULTS.md, ninth session). 5 % head-room so that growth does not force
   // a rebuild at the next shell event.
   g.n = std::max(1, static_cast<int>(std::floor(box_ / (2.0 * g.max_shell * 1.05))));
   g.cell = box_ / g.n;
