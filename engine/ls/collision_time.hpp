@@ -13,7 +13,8 @@ namespace phistar::engine {
 inline constexpr double kNever = std::numeric_limits<double>::infinity();
 
 /// Time until two spheres (relative position r, relative velocity v, contact distance σ0 growing at rate a)
-/// next collide; 0 for an approaching overlapped (or touching) pair; kNever if they never meet.
+/// next collide; 0 for an approaching overlapped (or touching) pair; kNever if they never meet. The readable form,
+/// one branch per case: the reference the tests hold collision_time_of (which the event loop uses) to, bit for bit.
 inline double collision_time(double rv, double rr, double vv, double sigma, double a) {
   const double B = rv - sigma * a;
   const double C = rr - sigma * sigma;
