@@ -70,9 +70,9 @@ template <ContactModel Model, bool Tensile>
   out.share[11] = select(touching, cn * az, zero);
 }
 
-/// The block sums of pair_rows<…, true>: Σ trunc(scaled_term(term, 2^e)) per column and the count of terms out of
-/// range — add_scaled's two steps, so the same integers and the same count as add_scaled over the 12 columns (the
-/// count makes the step be recomputed coarser).
+/// The block sums of pair_rows<…, true>: Σ trunc(term · 2^e) per column — add_scaled's integers over the 12 columns
+/// when every term is in range — and the count of pairs with a term out of range (zero exactly when add_scaled's
+/// count of terms is zero; a count above zero makes the step be recomputed coarser, the sums discarded).
 struct BlockSums {
   std::int64_t v[12];
   std::int64_t over;  ///< terms clamped
@@ -116,22 +116,27 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
     touching += static_cast<std::size_t>(r.touching) * ((a < owned3) + (b < owned3));
     out_f[4 * q] = r.fn[0], out_f[4 * q + 1] = r.fn[1], out_f[4 * q + 2] = r.fn[2], out_f[4 * q + 3] = 0.0;
     if constexpr (Sums) {
-      // Written out (a loop here would stop the vectoriser); no references to the sums either, or the loop stays scalar.
-      const double c0 = scaled_term(r.share[0], s0), c1 = scaled_term(r.share[1], s0);
-      const double c2 = scaled_term(r.share[2], s0), c3 = scaled_term(r.share[3], s0);
-      const double c4 = scaled_term(r.share[4], s0), c5 = scaled_term(r.share[5], s0);
-      const double c6 = scaled_term(r.share[6], s1), c7 = scaled_term(r.share[7], s1);
-      const double c8 = scaled_term(r.share[8], s1), c9 = scaled_term(r.share[9], s2);
-      const double c10 = scaled_term(r.share[10], s2), c11 = scaled_term(r.share[11], s2);
-      over += (std::abs(c0) >= limit) + (std::abs(c1) >= limit) + (std::abs(c2) >= limit) + (std::abs(c3) >= limit) +
-              (std::abs(c4) >= limit) + (std::abs(c5) >= limit) + (std::abs(c6) >= limit) + (std::abs(c7) >= limit) +
-              (std::abs(c8) >= limit) + (std::abs(c9) >= limit) + (std::abs(c10) >= limit) + (std::abs(c11) >= limit);
-      b0 += static_cast<std::int64_t>(c0), b1 += static_cast<std::int64_t>(c1);
-      b2 += static_cast<std::int64_t>(c2), b3 += static_cast<std::int64_t>(c3);
-      b4 += static_cast<std::int64_t>(c4), b5 += static_cast<std::int64_t>(c5);
-      b6 += static_cast<std::int64_t>(c6), b7 += static_cast<std::int64_t>(c7);
-      b8 += static_cast<std::int64_t>(c8), b9 += static_cast<std::int64_t>(c9);
-      b10 += static_cast<std::int64_t>(c10), b11 += static_cast<std::int64_t>(c11);
+      // add_scaled's steps, minus what cannot change the outcome: a term in range (|y| < 2⁵⁵, the common case) is
+      // truncated as it is; one out of range (or NaN) only has to be noticed — the step is then recomputed coarser
+      // and these sums discarded — so it adds 0 instead of its clamp, and the count is of pairs with such a term
+      // (zero exactly when add_scaled's count of terms is). Written out (a loop here would stop the vectoriser); no
+      // references to the sums either, or the loop stays scalar.
+      const double y0 = r.share[0] * s0, y1 = r.share[1] * s0, y2 = r.share[2] * s0, y3 = r.share[3] * s0;
+      const double y4 = r.share[4] * s0, y5 = r.share[5] * s0, y6 = r.share[6] * s1, y7 = r.share[7] * s1;
+      const double y8 = r.share[8] * s1, y9 = r.share[9] * s2, y10 = r.share[10] * s2, y11 = r.share[11] * s2;
+      const bool i0 = std::abs(y0) < limit, i1 = std::abs(y1) < limit, i2 = std::abs(y2) < limit;
+      const bool i3 = std::abs(y3) < limit, i4 = std::abs(y4) < limit, i5 = std::abs(y5) < limit;
+      const bool i6 = std::abs(y6) < limit, i7 = std::abs(y7) < limit, i8 = std::abs(y8) < limit;
+      const bool i9 = std::abs(y9) < limit, i10 = std::abs(y10) < limit, i11 = std::abs(y11) < limit;
+      over += !(i0 & i1 & i2 & i3 & i4 & i5 & i6 & i7 & i8 & i9 & i10 & i11);
+      const double zero = 0.0;
+      b0 += static_cast<std::int64_t>(select(i0, y0, zero)), b1 += static_cast<std::int64_t>(select(i1, y1, zero));
+      b2 += static_cast<std::int64_t>(select(i2, y2, zero)), b3 += static_cast<std::int64_t>(select(i3, y3, zero));
+      b4 += static_cast<std::int64_t>(select(i4, y4, zero)), b5 += static_cast<std::int64_t>(select(i5, y5, zero));
+      b6 += static_cast<std::int64_t>(select(i6, y6, zero)), b7 += static_cast<std::int64_t>(select(i7, y7, zero));
+      b8 += static_cast<std::int64_t>(select(i8, y8, zero)), b9 += static_cast<std::int64_t>(select(i9, y9, zero));
+      b10 += static_cast<std::int64_t>(select(i10, y10, zero));
+      b11 += static_cast<std::int64_t>(select(i11, y11, zero));
     }
   }
   if constexpr (Sums) *block = {{b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11}, over};
@@ -194,14 +199,16 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
 #pragma omp simd reduction(+ : k0, k1, k2, k3, k4, k5, over)
     for (std::size_t i = i0; i < i1; ++i) {
       const double x = u[3 * i], y = u[3 * i + 1], z = u[3 * i + 2];
-      const double c0 = scaled_term(m[i] * x * x, kinetic_scale), c1 = scaled_term(m[i] * y * y, kinetic_scale);
-      const double c2 = scaled_term(m[i] * z * z, kinetic_scale), c3 = scaled_term(m[i] * x * y, kinetic_scale);
-      const double c4 = scaled_term(m[i] * x * z, kinetic_scale), c5 = scaled_term(m[i] * y * z, kinetic_scale);
-      over += (std::abs(c0) >= limit) + (std::abs(c1) >= limit) + (std::abs(c2) >= limit) + (std::abs(c3) >= limit) +
-              (std::abs(c4) >= limit) + (std::abs(c5) >= limit);
-      k0 += static_cast<std::int64_t>(c0), k1 += static_cast<std::int64_t>(c1);
-      k2 += static_cast<std::int64_t>(c2), k3 += static_cast<std::int64_t>(c3);
-      k4 += static_cast<std::int64_t>(c4), k5 += static_cast<std::int64_t>(c5);
+      const double y0 = m[i] * x * x * kinetic_scale, y1 = m[i] * y * y * kinetic_scale;
+      const double y2 = m[i] * z * z * kinetic_scale, y3 = m[i] * x * y * kinetic_scale;
+      const double y4 = m[i] * x * z * kinetic_scale, y5 = m[i] * y * z * kinetic_scale;
+      const bool in0 = std::abs(y0) < limit, in1 = std::abs(y1) < limit, in2 = std::abs(y2) < limit;
+      const bool in3 = std::abs(y3) < limit, in4 = std::abs(y4) < limit, in5 = std::abs(y5) < limit;
+      over += !(in0 & in1 & in2 & in3 & in4 & in5);  // as in pair_rows: a grain with a term out of range
+      const double zero = 0.0;
+      k0 += static_cast<std::int64_t>(select(in0, y0, zero)), k1 += static_cast<std::int64_t>(select(in1, y1, zero));
+      k2 += static_cast<std::int64_t>(select(in2, y2, zero)), k3 += static_cast<std::int64_t>(select(in3, y3, zero));
+      k4 += static_cast<std::int64_t>(select(in4, y4, zero)), k5 += static_cast<std::int64_t>(select(in5, y5, zero));
     }
     const std::int64_t block[6] = {k0, k1, k2, k3, k4, k5};
     for (int c = 0; c < 6; ++c) sums.v[GrainSums::kKinetic + c] += static_cast<FixedPoint>(block[c]) * kinetic_unit;

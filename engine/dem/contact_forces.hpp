@@ -38,7 +38,8 @@ struct GrainSums {
   static constexpr int kStress = 0, kStiffness = 6, kKinetic = 9, kViscosity = 15, kSize = 18;
   std::array<FixedPoint, kSize> v{};
   std::size_t contacts = 0;  ///< touching pairs seen from this rank's owned grains (each pair from both sides)
-  /// Terms beyond their group's range (SumScales): the sums are then wrong and must be recomputed coarser.
+  /// Pairs and grains with a term beyond its group's range (SumScales; only zero or not matters): the sums are then
+  /// wrong and must be recomputed coarser.
   std::uint64_t overflow = 0;
   Eigen::Matrix3d stress(double volume) const;   ///< contact + kinetic
   Eigen::Matrix3d kinetic(double volume) const;

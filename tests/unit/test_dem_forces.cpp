@@ -372,13 +372,13 @@ TEST(ContactForces, FccCrystalUnderPressure) {
   }
 }
 
-// The kernel sums each block of pairs' terms as integers in its loop and counts the terms beyond their group's
-// range. In an FCC crystal every touching pair has three stress terms of magnitude ≈ f d / 2 (two diagonal, one
-// off-diagonal; the others are exactly 0): at the finest stress quantum each of them is counted, and the other
-// groups' sums, at their own quanta, are those of the run without overflow (the groups do not mix).
+// The kernel sums each block of pairs' terms as integers in its loop and counts the pairs with a term beyond its
+// group's range. In an FCC crystal every touching pair has three stress terms of magnitude ≈ f d / 2 (two diagonal,
+// one off-diagonal; the others are exactly 0): at the finest stress quantum every touching pair is counted, and the
+// other groups' sums, at their own quanta, are those of the run without overflow (the groups do not mix).
 // The kinetic stress Σ m u⊗u: each grain's term truncated to the kinetic group's quantum, the very integer
-// add_scaled gives for the same column; at a quantum too fine for the terms, every term is counted and the
-// contact sums are those of the run in range.
+// add_scaled gives for the same column; at a quantum too fine for the terms, every grain with such a term is
+// counted and the contact sums are those of the run in range.
 TEST(ContactForces, KineticSumsAreScaledSumsAndTheirOverflowIsCounted) {
   const HardSphereState fcc = place_fcc(binary_composition(500, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
   PeriodicCell cell;
@@ -394,11 +394,13 @@ TEST(ContactForces, KineticSumsAreScaledSumsAndTheirOverflowIsCounted) {
   const GrainSums in_range = compute_contact_forces(p, cell, list, law, fitted);
   ASSERT_EQ(in_range.overflow, 0u);
   const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-  std::uint64_t beyond = 0;  // terms of at least 2⁵⁵ quanta of 2⁻⁶⁴: |m u_a u_b| ≥ 2⁻⁹
+  std::vector<bool> beyond(p.owned, false);  // grains with a term of at least 2⁵⁵ quanta of 2⁻⁶⁴: |m u_a u_b| ≥ 2⁻⁹
+  std::uint64_t terms_beyond = 0;
   for (int c = 0; c < 6; ++c) {
     std::vector<double> column;
     for (std::size_t i = 0; i < p.owned; ++i) column.push_back(p.mass[i] * p.u[i][ab[c][0]] * p.u[i][ab[c][1]]);
-    for (double x : column) beyond += std::abs(x) >= std::ldexp(1.0, -9);
+    for (std::size_t i = 0; i < p.owned; ++i)
+      if (std::abs(column[i]) >= std::ldexp(1.0, -9)) beyond[i] = true, ++terms_beyond;
     FixedPoint reference = 0;
     std::uint64_t over = 0;
     add_scaled(column.data(), column.size(), fitted.kinetic, reference, over);
@@ -408,8 +410,10 @@ TEST(ContactForces, KineticSumsAreScaledSumsAndTheirOverflowIsCounted) {
   SumScales fine = fitted;
   fine.kinetic = kScaledMaxExponent;  // m u² ~ 1 at 2⁶⁴ quanta ≫ 2⁵⁵
   const GrainSums counted = compute_contact_forces(p, cell, list, law, fine);
-  EXPECT_GT(beyond, 5u * p.owned);
-  EXPECT_EQ(counted.overflow, beyond);
+  const auto grains_beyond = static_cast<std::uint64_t>(std::count(beyond.begin(), beyond.end(), true));
+  EXPECT_GT(terms_beyond, 5u * p.owned);
+  EXPECT_GT(grains_beyond, p.owned / 2);
+  EXPECT_EQ(counted.overflow, grains_beyond);
   for (int c = 0; c < 6; ++c) EXPECT_TRUE(counted.v[GrainSums::kStress + c] == in_range.v[GrainSums::kStress + c]) << c;
 }
 
@@ -434,7 +438,7 @@ TEST(ContactForces, OutOfRangeTermsAreCountedAndTheOtherSumsUnchanged) {
     SumScales fine = fitted;
     fine.stress = kScaledMaxExponent;  // f d / 2 · 2⁶⁴ ≫ 2⁵⁵
     const GrainSums counted = compute_contact_forces(p, cell, list, law, fine);
-    EXPECT_EQ(counted.overflow, 3u * 6u * p.owned);  // 6 pairs per grain, 3 non-zero stress terms each
+    EXPECT_EQ(counted.overflow, 6u * p.owned);  // 6 pairs per grain, each with 3 non-zero stress terms
     for (int c = 0; c < 3; ++c) {
       EXPECT_EQ(counted.v[GrainSums::kStiffness + c], in_range.v[GrainSums::kStiffness + c]) << c;
       EXPECT_EQ(counted.v[GrainSums::kViscosity + c], in_range.v[GrainSums::kViscosity + c]) << c;
