@@ -12,6 +12,7 @@ add_library(phistar_engine
   dem/neighbour_list.cpp
   dem/spatial_order.cpp
   dem/contact_forces.cpp
+  dem/grain_forces.cpp
   dem/contact_network.cpp
   dem/statistics.cpp
   dem/bond_order.cpp

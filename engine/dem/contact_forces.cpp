@@ -3,13 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <experimental/simd>
+
+#include "dem/grain_forces.hpp"
 
 namespace phistar::engine::dem {
 
 namespace {
-namespace stdx = std::experimental;
-using Four = stdx::fixed_size_simd<double, 4>;
 
 // The pair arithmetic is plain scalar code, vectorised across pairs by `omp simd` loops: every lane rounds
 // exactly like the scalar code (IEEE operations, no contraction), so the forces of the dynamics and the ones
@@ -26,13 +25,6 @@ struct PairInput {
 struct PairResult {
   double fn[3], f, share[12];
   double touching;  // 1 or 0
-};
-
-/// A pair's force f·n, padded to four doubles so that a grain's sum over its pairs is one vector add per pair.
-struct alignas(32) Force4 {
-  double v[4];
-  double* data() { return v; }
-  const double* data() const { return v; }
 };
 
 template <ContactModel Model, bool Tensile>
@@ -79,11 +71,11 @@ struct BlockSums {
 };
 
 /// Pair results of slots [q0, q1) (at most 128, so that the block sums cannot overflow their 64 bits), vectorised
-/// across pairs: fn into pair_force (x, y, z, 0) and, with Sums, the 12 terms of each pair summed into `block` at
+/// across pairs: fn into pair_force and, with Sums, the 12 terms of each pair summed into `block` at
 /// the quanta 2⁻ᵉ of `scale`. Returns the number of touching pairs, counted once per owned member.
 template <ContactModel Model, bool Tensile, bool Sums>
 std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3& L, const Vec3& rate, double E,
-                      double zeta, std::size_t q0, std::size_t q1, std::vector<Force4>& pair_force,
+                      double zeta, std::size_t q0, std::size_t q1, PairForces& pair_force,
                       const double* scale = nullptr, BlockSums* block = nullptr) {
   const std::uint32_t* A3 = slots.a3.data();
   const std::uint32_t* B3 = slots.b3.data();
@@ -92,7 +84,9 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
   const double* radius = slots.radius.data();
   const double* s = p.s.data()->data();
   const double* u = p.u.data()->data();
-  double* out_f = pair_force.data()->data();
+  double* out_x = pair_force.x.data();
+  double* out_y = pair_force.y.data();
+  double* out_z = pair_force.z.data();
   const auto owned3 = static_cast<std::uint32_t>(3 * p.owned);
   std::size_t touching = 0;
   // Sums: add_scaled's steps on each term (scaled_term, truncation), so the same integers.
@@ -114,7 +108,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
     PairResult r;
     pair_kernel<Model, Tensile>(in, L, rate, E, zeta, r);
     touching += static_cast<std::size_t>(r.touching) * ((a < owned3) + (b < owned3));
-    out_f[4 * q] = r.fn[0], out_f[4 * q + 1] = r.fn[1], out_f[4 * q + 2] = r.fn[2], out_f[4 * q + 3] = 0.0;
+    out_x[q] = r.fn[0], out_y[q] = r.fn[1], out_z[q] = r.fn[2];
     if constexpr (Sums) {
       // add_scaled's steps, minus what cannot change the outcome: a term in range (|y| < 2⁵⁵, the common case) is
       // truncated as it is; one out of range (or NaN) only has to be noticed — the step is then recomputed coarser
@@ -151,13 +145,13 @@ enum class Part { owned, rest, all };
 /// p.force. `progress`, if set, is called now and then during the owned part.
 template <ContactModel Model, bool Tensile>
 void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
-            const SumScales& scales, std::vector<Force4>& pair_force, Part part, GrainSums& sums,
+            const SumScales& scales, PairForces& pair_force, Part part, GrainSums& sums,
             const std::function<void()>& progress) {
   const Vec3 L = cell.length, rate = cell.strain_rate;
   const double E = law.stiffness, zeta = law.damping_ratio;
   const PairSlots& slots = list.active();  // the apart pairs left out add ±0 (NeighbourList)
   const std::size_t n_pairs = slots.size();
-  if (part != Part::rest) pair_force.resize(n_pairs);  // (drops the last call's zero slot, appended in pass 2)
+  if (part != Part::rest) pair_force.resize(n_pairs);
   std::size_t touching = 0;
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
   // sums, each truncated to its group's quantum (exact_sum.hpp: scaled_term, as add_scaled) and added as integers, so the totals
@@ -217,41 +211,15 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
   // Pairs with a ghost a: computed here for b's force only (a's owner counts the sums).
   touching += pair_rows<Model, Tensile, false>(p, slots, L, rate, E, zeta, owned_pairs, n_pairs, pair_force);
   sums.contacts += touching;
-  // Pass 2: each owned grain sums its pairs in partner-gid order (−f n on a, +f n on b). Apart pairs add ±0,
-  // which leaves any sum unchanged (it starts at +0), so the result is that of the touching pairs alone, in gid
-  // order, whatever the list holds beyond them. No branch: the side is a factor ±1, an exact multiplication.
-  // Grains go in blocks of eight (PairSlots::block_entry): eight independent add chains, one loop exit per block;
-  // a grain with fewer entries than its block's longest adds the zero slot, −0, which changes no sum.
-  pair_force.push_back(Force4{});  // slot n_pairs: the zero force
-  const std::uint32_t* entry = slots.block_entry.data();
-  const std::uint32_t* grain = slots.block_grain.data();
-  constexpr std::size_t G = PairSlots::kBlockGrains;
-  for (std::size_t block = 0; block < slots.block_length.size(); ++block) {
-    Four total[G];
-#pragma GCC unroll 8
-    for (std::size_t g = 0; g < G; ++g) total[g] = 0.0;
-    for (std::uint32_t j = 0; j < slots.block_length[block]; ++j, entry += G)
-#pragma GCC unroll 8
-      for (std::size_t g = 0; g < G; ++g) {
-        const std::uint32_t e = entry[g];
-        // ±1 from arithmetic, not a select: GCC made the select a branch on the side bit, which is random (a
-        // mispredicted branch per few entries cost pass 2 twice its time at N = 35 k).
-        static_assert(NeighbourList::kSideB == 1u << 31, "the side is the top bit");
-        const double side = static_cast<double>(static_cast<int>(e >> 31) * 2 - 1);
-        total[g] += side * Four(pair_force[e & ~NeighbourList::kSideB].data(), stdx::element_aligned);
-      }
-    for (std::size_t g = 0; g < G; ++g) {
-      const std::uint32_t i = grain[G * block + g];
-      if (i != PairSlots::kNoGrain) p.force[i] = {total[g][0], total[g][1], total[g][2]};
-    }
-  }
+  // Pass 2: each owned grain's sum of its pairs, in partner-gid order (grain_forces.hpp).
+  sum_grain_forces(slots, pair_force, p);
 }
 
 /// Calls forces<Model, Tensile>(…) for the law's model and viscous clipping.
 void dispatch(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, const ContactLaw& law,
               const SumScales& scales, Part part, GrainSums& sums, const std::function<void()>& progress = {}) {
   // Per-pair scratch, kept between calls (one thread per rank; one step's parts at a time).
-  static thread_local std::vector<Force4> pair_force;
+  static thread_local PairForces pair_force;
   if (law.model == ContactModel::linear)
     law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force, part, sums, progress)
                         : forces<ContactModel::linear, false>(p, cell, list, law, scales, pair_force, part, sums, progress);

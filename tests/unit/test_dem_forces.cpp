@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // DEM neighbour lists and contact forces: lists complete against brute force (binary 1:3 mixture), staleness
 // detection, the active pairs (every contact stays active as grains move; forces the same bits as over the whole
-// list; the carried displacement bounds never below the exact maxima; the per-grain sums' block layout), Newton's
+// list; the carried displacement bounds never below the exact maxima; the per-grain sums' block layout, and the
+// vector and portable forms of those sums the same bits), Newton's
 // third law, and the analytic FCC crystal: 12 contacts of force f = k_n h per grain and a
 // contact pressure P = 2√2 f / (d − h)², i.e. f = P (d − h)² / (2√2).
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 
 #include "dem/contact_forces.hpp"
 #include "dem/exact_sum.hpp"
+#include "dem/grain_forces.hpp"
 #include "dem/neighbour_list.hpp"
 #include "ls/placement.hpp"
 #include "ls/seeding.hpp"
@@ -289,6 +291,45 @@ TEST(NeighbourList, BlockLayoutHoldsEachGrainsEntriesOnceWithinItsWindow) {
   EXPECT_LT(padding, act.entry.size() / 10);           // sorted within windows: blocks of about equal lists
   std::printf("block layout: %zu entries, %zu padding slots, %zu distinct counts\n", act.entry.size(), padding,
               counts.size());
+}
+
+// The per-grain sums over the block layout, vector (AVX-512 where built so) and portable, must both be each
+// grain's +0 + Σ side·f over its active entries in list order, bit for bit — with forces of mixed signs and
+// magnitudes, exact zeros of either sign among them, so that the order of the additions shows.
+TEST(GrainForces, BothFormsAreTheEntryOrderSums) {
+  PeriodicCell cell;
+  DemParticles p = particles_from(dense_binary(), cell);
+  for (double& L : cell.length) L *= 0.99;
+  NeighbourList list(0.3);
+  list.build(p, cell);
+  const PairSlots& slots = list.active();
+  PairForces f;
+  f.resize(slots.size());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-30, 10), kind(0, 9);
+  for (auto* c : {&f.x, &f.y, &f.z})
+    for (std::size_t q = 0; q < slots.size(); ++q) {
+      const int k = kind(rng);
+      (*c)[q] = k == 0 ? 0.0 : k == 1 ? -0.0 : std::ldexp(mantissa(rng), exponent(rng));
+    }
+  DemParticles vector = p, portable = p;
+  sum_grain_forces(slots, f, vector);
+  sum_grain_forces_portable(slots, f, portable);
+  std::size_t entries = 0, different = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    Vec3 total{0.0, 0.0, 0.0};
+    for (std::size_t k = slots.offset[i]; k < slots.offset[i + 1]; ++k, ++entries) {
+      const std::uint32_t e = slots.entry[k], q = e & ~PairSlots::kSideB;
+      const double side = (e & PairSlots::kSideB) ? 1.0 : -1.0;
+      total[0] += side * f.x[q], total[1] += side * f.y[q], total[2] += side * f.z[q];
+    }
+    for (int a = 0; a < 3; ++a)
+      different += std::signbit(total[a]) != std::signbit(vector.force[i][a]) || total[a] != vector.force[i][a] ||
+                   std::signbit(total[a]) != std::signbit(portable.force[i][a]) || total[a] != portable.force[i][a];
+  }
+  EXPECT_EQ(different, 0u);
+  EXPECT_GT(entries, 4 * p.owned);
 }
 
 TEST(ContactForces, NewtonsThirdLaw) {
