@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "dem/grain_forces.hpp"
 
@@ -72,7 +73,7 @@ struct BlockSums {
 
 /// Pair results of slots [q0, q1) (at most 128, so that the block sums cannot overflow their 64 bits), vectorised
 /// across pairs: fn into pair_force and, with Sums, the 12 terms of each pair summed into `block` at
-/// the quanta 2⁻ᵉ of `scale`. Returns the number of touching pairs, counted once per owned member.
+/// the quanta 2⁻ᵉ of `scale`. Returns the number of touching pairs.
 template <ContactModel Model, bool Tensile, bool Sums>
 std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3& L, const Vec3& rate, double E,
                       double zeta, std::size_t q0, std::size_t q1, PairForces& pair_force,
@@ -87,8 +88,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
   double* out_x = pair_force.x.data();
   double* out_y = pair_force.y.data();
   double* out_z = pair_force.z.data();
-  const auto owned3 = static_cast<std::uint32_t>(3 * p.owned);
-  std::size_t touching = 0;
+  double touching = 0.0;  // (a sum of 0s and 1s: exact in any order)
   // Sums: add_scaled's steps on each term (scaled_term, truncation), so the same integers.
   const double s0 = scale ? scale[0] : 0.0, s1 = scale ? scale[1] : 0.0, s2 = scale ? scale[2] : 0.0;
   constexpr double limit = kScaledLimit;
@@ -107,7 +107,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
                        {u[b], u[b + 1], u[b + 2]}, contact[q], root_mass[q], radius[q]};
     PairResult r;
     pair_kernel<Model, Tensile>(in, L, rate, E, zeta, r);
-    touching += static_cast<std::size_t>(r.touching) * ((a < owned3) + (b < owned3));
+    touching += r.touching;
     out_x[q] = r.fn[0], out_y[q] = r.fn[1], out_z[q] = r.fn[2];
     if constexpr (Sums) {
       // add_scaled's steps, minus what cannot change the outcome: a term in range (|y| < 2⁵⁵, the common case) is
@@ -134,7 +134,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
     }
   }
   if constexpr (Sums) *block = {{b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11}, over};
-  return touching;
+  return static_cast<std::size_t>(touching);
 }
 
 /// Which pairs a call of forces() computes: the pairs of two owned grains (no ghost read), the others and the
@@ -167,16 +167,20 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
   // The slots [0, inner) pair two owned grains (PairSlots); a block boundary at `inner` changes no integer sum.
   const std::size_t first = part == Part::rest ? slots.inner : 0;
   const std::size_t last = part == Part::owned ? slots.inner : owned_pairs;
-  for (std::size_t q0 = first; q0 < last; q0 += kBlock) {
-    const std::size_t q1 = std::min(last, q0 + kBlock);
-    BlockSums block;
-    touching += pair_rows<Model, Tensile, true>(p, slots, L, rate, E, zeta, q0, q1, pair_force, scale, &block);
-    for (int c = 0; c < 12; ++c) sums.v[kColumn[c]] += static_cast<FixedPoint>(block.v[c]) * scaled_unit(exponent[c]);
-    sums.overflow += static_cast<std::uint64_t>(block.over);  // a term out of range (or NaN): recomputed coarser
-    // Every 512 pairs (a few µs) a decomposition may let its messages advance: MPI moves a large message only
-    // inside MPI calls, so without them the ghosts' copies would wait for finish_refresh().
-    if (progress && (q0 / kBlock) % 4 == 3) progress();
-  }
+  // A touching pair of two owned grains counts twice in `contacts` (once per owned member), one with a ghost once.
+  const std::size_t split = std::clamp(slots.inner, first, last);
+  for (const auto& [begin, end, members] : {std::tuple{first, split, 2}, std::tuple{split, last, 1}})
+    for (std::size_t q0 = begin; q0 < end; q0 += kBlock) {
+      const std::size_t q1 = std::min(end, q0 + kBlock);
+      BlockSums block;
+      touching += members * pair_rows<Model, Tensile, true>(p, slots, L, rate, E, zeta, q0, q1, pair_force, scale,
+                                                             &block);
+      for (int c = 0; c < 12; ++c) sums.v[kColumn[c]] += static_cast<FixedPoint>(block.v[c]) * scaled_unit(exponent[c]);
+      sums.overflow += static_cast<std::uint64_t>(block.over);  // a term out of range (or NaN): recomputed coarser
+      // Every 512 pairs (a few µs) a decomposition may let its messages advance: MPI moves a large message only
+      // inside MPI calls, so without them the ghosts' copies would wait for finish_refresh().
+      if (progress && (q0 / kBlock) % 4 == 3) progress();
+    }
   if (part == Part::owned) {
     sums.contacts += touching;
     return;
