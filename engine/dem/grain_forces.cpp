@@ -11,7 +11,8 @@ namespace {
 constexpr std::size_t G = PairSlots::kBlockGrains;
 static_assert(NeighbourList::kSideB == 1u << 31, "the side is the entry's top bit");
 
-void store(DemParticles& p, const std::uint32_t* grain, const double* x, const double* y, const double* z) {
+[[gnu::always_inline]] inline void store(DemParticles& p, const std::uint32_t* grain, const double* x, const double* y,
+                                         const double* z) {
   for (std::size_t g = 0; g < G; ++g)
     if (grain[g] != PairSlots::kNoGrain) p.force[grain[g]] = {x[g], y[g], z[g]};
 }
