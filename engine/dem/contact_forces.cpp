@@ -68,7 +68,7 @@ template <ContactModel Model, bool Tensile>
 /// count of terms is zero; a count above zero makes the step be recomputed coarser, the sums discarded).
 struct BlockSums {
   std::int64_t v[12];
-  std::int64_t over;  ///< terms clamped
+  std::int64_t over;  ///< pairs with a term out of range
 };
 
 /// Pair results of slots [q0, q1) (at most 128, so that the block sums cannot overflow their 64 bits), vectorised
@@ -89,7 +89,7 @@ std::size_t pair_rows(const DemParticles& p, const PairSlots& slots, const Vec3&
   double* out_y = pair_force.y.data();
   double* out_z = pair_force.z.data();
   double touching = 0.0;  // (a sum of 0s and 1s: exact in any order)
-  // Sums: add_scaled's steps on each term (scaled_term, truncation), so the same integers.
+  // Sums: each term times its group's 2ᵉ, truncated — add_scaled's integers for the terms in range.
   const double s0 = scale ? scale[0] : 0.0, s1 = scale ? scale[1] : 0.0, s2 = scale ? scale[2] : 0.0;
   constexpr double limit = kScaledLimit;
   std::int64_t b0 = 0, b1 = 0, b2 = 0, b3 = 0, b4 = 0, b5 = 0, b6 = 0, b7 = 0, b8 = 0, b9 = 0, b10 = 0, b11 = 0;
@@ -154,7 +154,7 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
   if (part != Part::rest) pair_force.resize(n_pairs);
   std::size_t touching = 0;
   // Pass 1: each pair once, in blocks whose results stay in cache. Pairs of owned a: their terms of the global
-  // sums, each truncated to its group's quantum (exact_sum.hpp: scaled_term, as add_scaled) and added as integers, so the totals
+  // sums, each truncated to its group's quantum (exact_sum.hpp, as add_scaled) and added as integers, so the totals
   // do not depend on the order or on which rank holds the pair; apart pairs add 0.
   constexpr std::size_t kBlock = 128;
   static constexpr int kColumn[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17};  // shares → GrainSums slots

@@ -138,8 +138,7 @@ void DemSystem::redistribute() {
 void DemSystem::compute_forces(ContactForces* started) {
   // The per-pair columns' quanta follow the last step's totals (the same on every rank, restored by a snapshot);
   // a term beyond its range — its pair or grain counted by the rank that owns it, so the count is the same on any
-  // decomposition — makes every rank
-  // recompute the step coarser.
+  // decomposition — makes every rank recompute the step coarser.
   SumScales scales = SumScales::from(sums_);
   for (;;) {
     GrainSums sums = started ? started->finish() : compute_contact_forces(p_, cell_, list_, options_.law, scales);
