@@ -86,12 +86,6 @@ void PairSlots::clear() {
   owned_a = 0, inner = 0;
 }
 
-void PairSlots::push(const PairSlots& from, std::size_t q) {
-  a.push_back(from.a[q]), b.push_back(from.b[q]);
-  a3.push_back(3 * from.a[q]), b3.push_back(3 * from.b[q]);  // < 2^32: make_pairs caps a rank's grains
-  contact.push_back(from.contact[q]), root_mass.push_back(from.root_mass[q]), radius.push_back(from.radius[q]);
-}
-
 void NeighbourList::make_pairs(const DemParticles& p) {
   const std::size_t owned = p.owned;
   PairSlots& s = all_;
@@ -171,34 +165,61 @@ void block_entries(PairSlots& s, std::size_t owned) {
 
 void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
   constexpr std::uint32_t kNone = ~0u;
-  active_.clear();
-  active_.entry.clear();
-  active_slot_.assign(all_.size(), kNone);
-  auto take = [&](std::size_t q) {
-    const Vec3 l = cell.separation(p.s[all_.a[q]], p.s[all_.b[q]]);
-    const double cut = all_.contact[q] + active_skin_;
-    if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] < cut * cut) {
-      active_slot_[q] = static_cast<std::uint32_t>(active_.size());
-      active_.push(all_, q);
+  const std::size_t n = all_.size();
+  // Which slots are active: one vectorised pass (the gap test of the kernel's inputs, the same expression per slot
+  // as cell.separation), then branch-free compactions: the answer is random, a branch on it mispredicted often.
+  active_slot_.resize(n);
+  {
+    const double* sp = p.s.data()->data();
+    const std::uint32_t *a = all_.a.data(), *b = all_.b.data();
+    const double* contact = all_.contact.data();
+    const double L0 = cell.length[0], L1 = cell.length[1], L2 = cell.length[2], skin = active_skin_;
+    std::uint32_t* flag = active_slot_.data();
+#pragma omp simd
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t i = 3 * std::size_t{a[q]}, j = 3 * std::size_t{b[q]};
+      const double lx = PeriodicCell::image(sp[j] - sp[i]) * L0;
+      const double ly = PeriodicCell::image(sp[j + 1] - sp[i + 1]) * L1;
+      const double lz = PeriodicCell::image(sp[j + 2] - sp[i + 2]) * L2;
+      const double cut = contact[q] + skin;
+      flag[q] = lx * lx + ly * ly + lz * lz < cut * cut;
     }
-  };
+  }
   // Pairs of two owned grains first (PairSlots::inner), then owned a with a ghost b, then ghost a.
+  active_.clear();
+  for (auto* v : {&active_.a, &active_.b, &active_.a3, &active_.b3}) v->resize(n);
+  for (auto* v : {&active_.contact, &active_.root_mass, &active_.radius}) v->resize(n);
+  std::size_t m = 0;
+  const auto take = [&](std::size_t q, bool in) {
+    active_.a[m] = all_.a[q], active_.b[m] = all_.b[q];
+    active_.a3[m] = 3 * all_.a[q], active_.b3[m] = 3 * all_.b[q];  // < 2^32: make_pairs caps a rank's grains
+    active_.contact[m] = all_.contact[q], active_.root_mass[m] = all_.root_mass[q], active_.radius[m] = all_.radius[q];
+    active_slot_[q] = in ? static_cast<std::uint32_t>(m) : kNone;
+    m += in;
+  };
+  const auto owned = static_cast<std::uint32_t>(p.owned);
   for (std::size_t q = 0; q < all_.owned_a; ++q)
-    if (all_.b[q] < p.owned) take(q);
-  active_.inner = active_.size();
+    if (all_.b[q] < owned) take(q, active_slot_[q] != 0);
+  active_.inner = m;
   for (std::size_t q = 0; q < all_.owned_a; ++q)
-    if (all_.b[q] >= p.owned) take(q);
-  active_.owned_a = active_.size();
-  for (std::size_t q = all_.owned_a; q < all_.size(); ++q) take(q);
+    if (all_.b[q] >= owned) take(q, active_slot_[q] != 0);
+  active_.owned_a = m;
+  for (std::size_t q = all_.owned_a; q < n; ++q) take(q, active_slot_[q] != 0);
+  for (auto* v : {&active_.a, &active_.b, &active_.a3, &active_.b3}) v->resize(m);
+  for (auto* v : {&active_.contact, &active_.root_mass, &active_.radius}) v->resize(m);
   // Each grain's active entries: its whole-list entries in the same (partner-gid) order, inactive ones left out.
   active_.offset.assign(p.owned + 1, 0);
+  active_.entry.resize(all_.entry.size());
+  std::size_t k_out = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     for (std::size_t k = all_.offset[i]; k < all_.offset[i + 1]; ++k) {
       const std::uint32_t e = all_.entry[k], q = active_slot_[e & ~kSideB];
-      if (q != kNone) active_.entry.push_back(q | (e & kSideB));
+      active_.entry[k_out] = q | (e & kSideB);
+      k_out += q != kNone;
     }
-    active_.offset[i + 1] = active_.entry.size();
+    active_.offset[i + 1] = k_out;
   }
+  active_.entry.resize(k_out);
   block_entries(active_, p.owned);
   s_at_active_.assign(p.s.begin(), p.s.end());
   length_at_active_ = cell.length;

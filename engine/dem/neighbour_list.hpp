@@ -39,7 +39,7 @@ namespace phistar::engine::dem {
 struct PairSlots {
   static constexpr std::uint32_t kSideB = 1u << 31;
   std::vector<std::uint32_t> a, b;
-  std::vector<std::uint32_t> a3, b3;  ///< 3a, 3b: offsets into the flat coordinate arrays (push() fills them)
+  std::vector<std::uint32_t> a3, b3;  ///< 3a, 3b: offsets into the flat coordinate arrays (active slots only)
   std::vector<double> contact, root_mass, radius;
   std::size_t owned_a = 0;
   /// In the active slots, [0, inner) pair two owned grains (the pairs a decomposition can compute before the
@@ -59,8 +59,6 @@ struct PairSlots {
   std::size_t size() const { return a.size(); }
   /// Empties the slots (a, b, constants); `offset` and `entry` are rebuilt by their owner.
   void clear();
-  /// Appends slot q of `from`.
-  void push(const PairSlots& from, std::size_t q);
 };
 
 class NeighbourList {
