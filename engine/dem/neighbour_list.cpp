@@ -166,8 +166,9 @@ void block_entries(PairSlots& s, std::size_t owned) {
 void NeighbourList::activate(const DemParticles& p, const PeriodicCell& cell) {
   constexpr std::uint32_t kNone = ~0u;
   const std::size_t n = all_.size();
-  // Which slots are active: one vectorised pass (the gap test of the kernel's inputs, the same expression per slot
-  // as cell.separation), then branch-free compactions: the answer is random, a branch on it mispredicted often.
+  // Which slots are active: one vectorised pass (per slot cell.separation's operations and the squared-distance
+  // test, in the same order, so the same answers), its flags held in active_slot_, then branch-free compactions:
+  // the answer is random, and a branch on it mispredicted often.
   active_slot_.resize(n);
   {
     const double* sp = p.s.data()->data();
