@@ -58,10 +58,11 @@ inline constexpr int kScaledMaxExponent = 64;
 inline constexpr double kScaledLimit = static_cast<double>(std::int64_t{1} << kScaledBits);
 void add_scaled(const double* x, std::size_t n, int e, FixedPoint& sum, std::uint64_t& over);
 
-/// add_scaled's two steps, for kernels that sum their terms in their own loops (the DEM pair loop sums its 12
-/// columns this way, block by block, so its integers and counts are add_scaled's over the same columns). scaled_term: x · scale (scale = 2ᵉ, so the product is exact) clamped to ±kScaledLimit with
-/// its sign — a NaN clamps too (the comparison is false); the block sum adds its truncation to int64, and a term
-/// with |scaled_term| ≥ kScaledLimit is out of range. scaled_unit: one unit of such a block sum in quanta of 2⁻⁶⁴.
+/// add_scaled's two steps. scaled_term: x · scale (scale = 2ᵉ, so the product is exact) clamped to ±kScaledLimit
+/// with its sign — a NaN clamps too (the comparison is false); the block sum adds its truncation to int64, and a
+/// term with |scaled_term| ≥ kScaledLimit is out of range. scaled_unit: one unit of such a block sum in quanta of
+/// 2⁻⁶⁴. (The DEM force kernel sums its columns in its own loop with the same truncation of the terms in range —
+/// the same integers — but adds 0 for a term out of range and counts its pair: such sums are discarded anyway.)
 [[gnu::always_inline]] inline double scaled_term(double x, double scale) {
   const double y = x * scale, a = std::abs(y);
   return std::copysign(a < kScaledLimit ? a : kScaledLimit, y);
