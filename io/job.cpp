@@ -294,6 +294,8 @@ void read_dem(const toml::table& root, Job& job) {
   const auto skin = s.number("skin", 0.2, 5.0, false, false, "neighbour-list skin in d (≥ 0.2: the bond-order statistics use the lists)");
   const auto active = s.number("active_skin", 0.0, 5.0, true, false, "gap (d) below which a listed pair enters the force kernel");
   const auto tau_c = s.number("relaxation_time", 0.0, 1e3, true, false, "pressure-controller time τ_c, in τ");
+  const auto tau_shape = s.number("deviatoric_relaxation_time", 0.0, 1e3, false, false,
+                                   "controller τ for the deviatoric part of the stress error, in τ (0: relaxation_time · min(1, 1e4/κ))");
   const auto rate = s.number("max_strain_rate", 0.0, 1.0, true, false, "cap of |ε̇|, in 1/τ");
   const auto ftol = s.number("force_tolerance", 0.0, 1.0, true, false, "max net force on a non-rattler / (P⟨d⟩²)");
   const auto stol = s.number("stress_tolerance", 0.0, 1.0, true, false, "max |σ_aa/P_a − 1|");
@@ -335,6 +337,7 @@ void read_dem(const toml::table& root, Job& job) {
   if (o.active_skin > o.skin)
     s.fail("active_skin", s.take("active_skin"), "must be in (0, skin = " + fmt(o.skin) + "]");
   if (tau_c) o.relaxation_time = *tau_c;
+  if (tau_shape) o.deviatoric_relaxation_time = *tau_shape;
   if (rate) o.max_strain_rate = *rate;
   if (ftol) o.force_tolerance = *ftol;
   if (stol) o.stress_tolerance = *stol;
@@ -657,6 +660,7 @@ std::string Job::to_toml() const {
                                    {"skin", o.skin},
                                    {"active_skin", o.active_skin},
                                    {"relaxation_time", o.relaxation_time},
+                                   {"deviatoric_relaxation_time", o.deviatoric_relaxation_time},
                                    {"max_strain_rate", o.max_strain_rate},
                                    {"force_tolerance", o.force_tolerance},
                                    {"stress_tolerance", o.stress_tolerance},

@@ -12,6 +12,13 @@
 
 namespace phistar::engine::dem {
 
+double deviatoric_relaxation_time(const DemOptions& options) {
+  if (options.deviatoric_relaxation_time > 0.0) return options.deviatoric_relaxation_time;
+  const double level = options.law.level();
+  // (κ = 1e4 itself, also as Hertz's Ẽ^{2/3} with its round-off, keeps the one-τ_c expression and its bits)
+  return level > 1.000001e4 ? options.relaxation_time * (1e4 / level) : options.relaxation_time;
+}
+
 double time_step(const DemOptions& options, double m_min, double r_min) {
   // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
   const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
@@ -160,14 +167,22 @@ void DemSystem::compute_forces(ContactForces* started) {
 
 void DemSystem::update_strain_rates() {
   const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume()), viscosity = sums_.viscosity(cell_.volume());
+  const double tau_mean = options_.relaxation_time, tau_shape = deviatoric_relaxation_time(options_);
+  // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out and put back
+  // at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and chatters between the caps
+  // when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
+  double held[3], mean = 0.0;  // errors with the dashpots' response taken out; their mean over the axes
+  for (int a = 0; a < 3; ++a) {
+    held[a] = stress_(a, a) - options_.target_stress[a] + viscosity[a] * cell_.strain_rate[a];
+    mean += held[a] / 3.0;
+  }
   for (int a = 0; a < 3; ++a) {
     const double error = stress_(a, a) - options_.target_stress[a];
     const double c = stiffness[a], gamma = viscosity[a];
-    // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out and put back
-    // at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and chatters between the caps
-    // when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
-    double rate = c > 0.0 ? (error + gamma * cell_.strain_rate[a]) / (c * options_.relaxation_time + gamma)
-                          : (error > 0.0 ? 1.0 : -1.0);
+    // One τ for both parts: the single-τ_c expression as it always was (the same bits at κ ≤ 1e4 by default).
+    double rate = !(c > 0.0)             ? (error > 0.0 ? 1.0 : -1.0)
+                  : tau_shape == tau_mean ? (error + gamma * cell_.strain_rate[a]) / (c * tau_mean + gamma)
+                                          : mean / (c * tau_mean + gamma) + (held[a] - mean) / (c * tau_shape + gamma);
     rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
     cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rate;
   }

@@ -55,6 +55,17 @@ struct DemOptions {
   /// the real relaxation is slower than τ_c: with 1 τ a C01-like packing (N = 1372, κ = 1e4) still had a 1e−2
   /// stress error after 180 τ; with 0.05 τ it met every criterion at 180 τ (FCC converges with either).
   double relaxation_time = 0.05;
+  /// τ of the controller for the deviatoric part of the stress error (each axis's error minus their mean), in τ;
+  /// 0: automatic, relaxation_time · min(1, 1e4/κ) at the current stiffness level κ (deviatoric_relaxation_time()).
+  /// The gain divides by the affine stiffness C ∝ κ, right for the volume (a jammed network's bulk response is
+  /// affine-like) but not for the cell's shape, which a nearly rigid network follows only by rearranging, at rates
+  /// that do not grow with κ: with one τ_c, D10 samples at κ = 1e5 spent hundreds of τ with their forces balanced
+  /// and σ_xx − P ≈ −(σ_yy − P) ≈ 1e−2. Above κ = 1e4 the automatic value keeps C τ (the stress error per unit
+  /// strain rate of the shape) at its κ = 1e4 value; at and below 1e4 (the paper's κ) the controller is the single
+  /// τ_c one, bit for bit. Measured (bench/RESULTS.md, 2026-12-14, eleventh session): 16 D10 samples at κ = 1e5,
+  /// 2.6× fewer steps, Φ* −4e−5 ± 1.4e−4; a faster shape control at κ = 1e4 lowered Φ* (−1.8e−4 at 0.01 τ, −5.3e−4
+  /// at 0.005 τ), hence not applied there.
+  double deviatoric_relaxation_time = 0.0;
   double max_strain_rate = 0.005;      ///< |ε̇| cap, in 1/τ
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
   /// multiplied by this factor (0: start from rest, the quasi-static compression of the paper).
@@ -143,6 +154,10 @@ struct DemSnapshot {
 /// The DEM time step: options.time_step_fraction of the contact duration of two grains of the smallest mass and
 /// radius (m_min = 1, r_min = 1/2 in the units of PROTOCOL.md §3).
 double time_step(const DemOptions& options, double m_min = 1.0, double r_min = 0.5);
+
+/// The controller's τ for the deviatoric part of the stress error at the law's current stiffness level (the option,
+/// or its automatic value relaxation_time · min(1, 1e4/κ)).
+double deviatoric_relaxation_time(const DemOptions& options);
 
 class DemSystem {
  public:

@@ -135,6 +135,72 @@ TEST(DemSystem, TheControllerDoesNotChatterWhenTheDashpotsOutweighTheSprings) {
   EXPECT_NEAR(dem.packing_fraction(), std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3), 1e-4 * h);
 }
 
+namespace {
+/// Conventional cubic-cell edges (a_x, a_y = a_z) of an FCC crystal of linear contacts (k_n = k, d = 1) under the
+/// stresses (σ_x, σ_y, σ_y): the crystal deforms affinely (each grain's forces cancel by symmetry); the contacts
+/// along (±1, ±1, 0) and (±1, 0, ±1) have length ½√(a_x² + a_y²), those along (0, ±1, ±1) a_y/√2, and with 4
+/// grains per cubic cell σ_aa = (4 / a_x a_y²) Σ over a grain's 6 pairs f |l| n_a². Newton's method from the cube.
+std::pair<double, double> fcc_edges_under(double k, double sx, double sy) {
+  const auto stress = [k](double ax, double ay) {
+    const double l1 = 0.5 * std::hypot(ax, ay), l2 = ay / std::numbers::sqrt2, f1 = k * (1.0 - l1), f2 = k * (1.0 - l2);
+    const double density = 4.0 / (ax * ay * ay);
+    return std::pair{density * 4.0 * f1 * l1 * (0.5 * ax / l1) * (0.5 * ax / l1),
+                     density * (2.0 * f1 * l1 * (0.5 * ay / l1) * (0.5 * ay / l1) + 2.0 * f2 * l2 * 0.5)};
+  };
+  double ax = std::numbers::sqrt2, ay = std::numbers::sqrt2;
+  for (int it = 0; it < 50; ++it) {
+    const auto [x, y] = stress(ax, ay);
+    const double e = 1e-9;
+    const auto [xa, ya] = stress(ax + e, ay);
+    const auto [xb, yb] = stress(ax, ay + e);
+    const double j11 = (xa - x) / e, j12 = (xb - x) / e, j21 = (ya - y) / e, j22 = (yb - y) / e;
+    const double det = j11 * j22 - j12 * j21, rx = sx - x, ry = sy - y;
+    ax += (j22 * rx - j12 * ry) / det, ay += (j11 * ry - j21 * rx) / det;
+  }
+  return {ax, ay};
+}
+}  // namespace
+
+TEST(DemSystem, FccUnderAnAxialStressLandsOnTheAffineCrystalWhateverTheShapeControllerTime) {
+  // Per-axis targets (σ1, σ3, σ3): the cell must take the analytic shape, the deviatoric part of the error being
+  // relaxed on its own τ (deviatoric_relaxation_time), here equal to, 10× shorter than and 3× longer than τ_c.
+  const auto [ax, ay] = fcc_edges_under(1e4, 1.1, 1.0);
+  ASSERT_GT(ay / ax, 1.0 + 1e-6);  // compressed most along x
+  for (const double shape : {0.05, 0.005, 0.15}) {
+    HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+    DemOptions options;
+    options.target_stress = {1.1, 1.0, 1.0};
+    options.deviatoric_relaxation_time = shape;
+    DemSystem dem(fcc, options);
+    const EquilibriumCheck c = dem.run_to_equilibrium(400000);
+    ASSERT_TRUE(c.equilibrated) << "shape τ " << shape << ": stress error " << c.stress_error;
+    EXPECT_EQ(c.contacts, 6u * 108u);
+    const Vec3& L = dem.cell().length;
+    EXPECT_NEAR(L[1] / L[0], ay / ax, 1e-7) << "shape τ " << shape;
+    EXPECT_NEAR(L[2] / L[0], ay / ax, 1e-7) << "shape τ " << shape;
+    EXPECT_NEAR(dem.packing_fraction(), 2.0 * std::numbers::pi / (3.0 * ax * ay * ay), 1e-8) << "shape τ " << shape;
+    EXPECT_NEAR(dem.stress()(0, 0), 1.1, 1.1 * options.stress_tolerance);
+    EXPECT_NEAR(dem.stress()(1, 1), 1.0, options.stress_tolerance);
+  }
+}
+
+TEST(DemSystem, TheShapeControllerTimeIsTauCUpToKappa1e4ThenShrinksAsOneOverKappa) {
+  DemOptions o;
+  o.relaxation_time = 0.05;
+  for (const double kappa : {1e3, 1e4}) {
+    o.law = {ContactModel::linear, kappa, 1.0};
+    EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);  // the single-τ_c controller, bit for bit
+    o.law = {ContactModel::hertz, std::pow(kappa, 1.5), 1.0};
+    EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
+  }
+  o.law = {ContactModel::linear, 1e5, 1.0};
+  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-15);
+  o.law = {ContactModel::hertz, std::pow(1e6, 1.5), 1.0};
+  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.0005, 1e-12);
+  o.deviatoric_relaxation_time = 0.2;  // an explicit value is used as it is
+  EXPECT_EQ(deviatoric_relaxation_time(o), 0.2);
+}
+
 TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocitiesAtItsRate) {
   // A dilute gas in a fixed cell (no contact within the test): Φ is constant, so the drag must switch on at the
   // first check with a full drift window, and not before; before it the kinetic energy is conserved, after it it
