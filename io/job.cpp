@@ -295,7 +295,7 @@ void read_dem(const toml::table& root, Job& job) {
   const auto active = s.number("active_skin", 0.0, 5.0, true, false, "gap (d) below which a listed pair enters the force kernel");
   const auto tau_c = s.number("relaxation_time", 0.0, 1e3, true, false, "pressure-controller time τ_c, in τ");
   const auto tau_shape = s.number("deviatoric_relaxation_time", 0.0, 1e3, false, false,
-                                   "controller τ for the deviatoric part of the stress error, in τ (0: relaxation_time · min(1, 1e4/κ))");
+                                   "controller τ for the deviatoric part of the stress error, in τ (0: relaxation_time)");
   const auto rate = s.number("max_strain_rate", 0.0, 1.0, true, false, "cap of |ε̇|, in 1/τ");
   const auto ftol = s.number("force_tolerance", 0.0, 1.0, true, false, "max net force on a non-rattler / (P⟨d⟩²)");
   const auto stol = s.number("stress_tolerance", 0.0, 1.0, true, false, "max |σ_aa/P_a − 1|");

@@ -13,10 +13,7 @@
 namespace phistar::engine::dem {
 
 double deviatoric_relaxation_time(const DemOptions& options) {
-  if (options.deviatoric_relaxation_time > 0.0) return options.deviatoric_relaxation_time;
-  const double level = options.law.level();
-  // (κ = 1e4 itself, also as Hertz's Ẽ^{2/3} with its round-off, keeps the one-τ_c expression and its bits)
-  return level > 1.000001e4 ? options.relaxation_time * (1e4 / level) : options.relaxation_time;
+  return options.deviatoric_relaxation_time > 0.0 ? options.deviatoric_relaxation_time : options.relaxation_time;
 }
 
 double time_step(const DemOptions& options, double m_min, double r_min) {
@@ -179,7 +176,7 @@ void DemSystem::update_strain_rates() {
   for (int a = 0; a < 3; ++a) {
     const double error = stress_(a, a) - options_.target_stress[a];
     const double c = stiffness[a], gamma = viscosity[a];
-    // One τ for both parts: the single-τ_c expression as it always was (the same bits at κ ≤ 1e4 by default).
+    // One τ for both parts (the default): the single-τ_c expression as it always was, the same bits.
     double rate = !(c > 0.0)             ? (error > 0.0 ? 1.0 : -1.0)
                   : tau_shape == tau_mean ? (error + gamma * cell_.strain_rate[a]) / (c * tau_mean + gamma)
                                           : mean / (c * tau_mean + gamma) + (held[a] - mean) / (c * tau_shape + gamma);

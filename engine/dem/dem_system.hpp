@@ -56,15 +56,13 @@ struct DemOptions {
   /// stress error after 180 τ; with 0.05 τ it met every criterion at 180 τ (FCC converges with either).
   double relaxation_time = 0.05;
   /// τ of the controller for the deviatoric part of the stress error (each axis's error minus their mean), in τ;
-  /// 0: automatic, relaxation_time · min(1, 1e4/κ) at the current stiffness level κ (deviatoric_relaxation_time()).
-  /// The gain divides by the affine stiffness C ∝ κ, right for the volume (a jammed network's bulk response is
-  /// affine-like) but not for the cell's shape, which a nearly rigid network follows only by rearranging, at rates
-  /// that do not grow with κ: with one τ_c, D10 samples at κ = 1e5 spent hundreds of τ with their forces balanced
-  /// and σ_xx − P ≈ −(σ_yy − P) ≈ 1e−2. Above κ = 1e4 the automatic value keeps C τ (the stress error per unit
-  /// strain rate of the shape) at its κ = 1e4 value; at and below 1e4 (the paper's κ) the controller is the single
-  /// τ_c one, bit for bit. Measured (bench/RESULTS.md, 2026-12-14, eleventh session): 16 D10 samples at κ = 1e5,
-  /// 2.6× fewer steps, Φ* −4e−5 ± 1.4e−4; a faster shape control at κ = 1e4 lowered Φ* (−1.8e−4 at 0.01 τ, −5.3e−4
-  /// at 0.005 τ), hence not applied there.
+  /// 0 (the default): relaxation_time, the single-τ_c controller, bit for bit. The gain divides by the affine
+  /// stiffness C ∝ κ, right for the volume but not for the cell's shape, which a nearly rigid network follows only
+  /// by rearranging: at κ = 1e5 runs spend most of their τ with balanced forces and a deviatoric stress of ~1e−2
+  /// while Φ still creeps. A shorter τ here ends them sooner but cuts that creep short (bench/RESULTS.md,
+  /// 2026-12-14, eleventh session; κ = 1e5, τ_c · 1e4/κ = 0.005 τ): D10 2.7× fewer steps, Φ* −1e−5 ± 1.4e−4 over 16
+  /// samples, but D20 3.6× fewer and Φ* −1.5e−3 ± 5.5e−4 over 8 (√-scaled 0.016 τ: −1.3e−3 ± 6.4e−4); at κ = 1e4,
+  /// D10 −1.8e−4 at 0.01 τ and −5.3e−4 at 0.005 τ. Hence off by default.
   double deviatoric_relaxation_time = 0.0;
   double max_strain_rate = 0.005;      ///< |ε̇| cap, in 1/τ
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
@@ -155,8 +153,7 @@ struct DemSnapshot {
 /// radius (m_min = 1, r_min = 1/2 in the units of PROTOCOL.md §3).
 double time_step(const DemOptions& options, double m_min = 1.0, double r_min = 0.5);
 
-/// The controller's τ for the deviatoric part of the stress error at the law's current stiffness level (the option,
-/// or its automatic value relaxation_time · min(1, 1e4/κ)).
+/// The controller's τ for the deviatoric part of the stress error: the option, or relaxation_time when it is 0.
 double deviatoric_relaxation_time(const DemOptions& options);
 
 class DemSystem {

@@ -184,21 +184,15 @@ TEST(DemSystem, FccUnderAnAxialStressLandsOnTheAffineCrystalWhateverTheShapeCont
   }
 }
 
-TEST(DemSystem, TheShapeControllerTimeIsTauCUpToKappa1e4ThenShrinksAsOneOverKappa) {
+TEST(DemSystem, TheShapeControllerTimeIsTauCUnlessSet) {
   DemOptions o;
   o.relaxation_time = 0.05;
-  for (const double kappa : {1e3, 1e4}) {
+  for (const double kappa : {1e3, 1e4, 1e5}) {
     o.law = {ContactModel::linear, kappa, 1.0};
     EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);  // the single-τ_c controller, bit for bit
-    o.law = {ContactModel::hertz, std::pow(kappa, 1.5), 1.0};
-    EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
   }
-  o.law = {ContactModel::linear, 1e5, 1.0};
-  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-15);
-  o.law = {ContactModel::hertz, std::pow(1e6, 1.5), 1.0};
-  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.0005, 1e-12);
-  o.deviatoric_relaxation_time = 0.2;  // an explicit value is used as it is
-  EXPECT_EQ(deviatoric_relaxation_time(o), 0.2);
+  o.deviatoric_relaxation_time = 0.005;
+  EXPECT_EQ(deviatoric_relaxation_time(o), 0.005);
 }
 
 TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocitiesAtItsRate) {
