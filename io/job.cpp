@@ -18,6 +18,8 @@ namespace phistar::io {
 namespace {
 
 const double kFccMax = std::numbers::pi / (3.0 * std::numbers::sqrt2);
+/// Stiffness level above which a job's compaction starts with a stiffness continuation from this level by default.
+constexpr double kDirectStiffnessLimit = 1e4;
 
 std::string fmt(double v) { return format_number(v); }
 
@@ -295,7 +297,7 @@ void read_dem(const toml::table& root, Job& job) {
   const auto active = s.number("active_skin", 0.0, 5.0, true, false, "gap (d) below which a listed pair enters the force kernel");
   const auto tau_c = s.number("relaxation_time", 0.0, 1e3, true, false, "pressure-controller time τ_c, in τ");
   const auto tau_shape = s.number("deviatoric_relaxation_time", 0.0, 1e3, false, false,
-                                   "controller τ for the deviatoric part of the stress error, in τ (0: relaxation_time)");
+                                   "controller τ for the deviatoric part of the stress error, in τ (0: relaxation_time, in a continuation's stiffer stages relaxation_time · κ0/κ)");
   const auto rate = s.number("max_strain_rate", 0.0, 1.0, true, false, "cap of |ε̇|, in 1/τ");
   const auto ftol = s.number("force_tolerance", 0.0, 1.0, true, false, "max net force on a non-rattler / (P⟨d⟩²)");
   const auto stol = s.number("stress_tolerance", 0.0, 1.0, true, false, "max |σ_aa/P_a − 1|");
@@ -304,7 +306,8 @@ void read_dem(const toml::table& root, Job& job) {
   const auto pwin = s.number("phi_drift_window", 0.0, 1e6, true, false, "in τ");
   const auto settle = s.number("settle_damping", 0.0, 1e3, false, false, "drag rate (1/τ) on the fluctuating velocities once Φ has settled (0: none)");
   const auto settle_drift = s.number("settle_drift", 0.0, 1.0, true, false, "|ΔΦ| over phi_drift_window below which the settling drag switches on");
-  const auto cstart = s.number("continuation_start", 0.0, 1e9, false, false, "stiffness level κ of the first continuation stage (0: none)");
+  const auto cstart = s.number("continuation_start", 0.0, 1e9, false, false,
+                                "stiffness level κ of the first continuation stage (0: none; default 1e4 when stiffness > 1e4)");
   const auto cfactor = s.number("continuation_factor", 1.0, 1e3, true, false, "κ ratio between continuation stages");
   const auto cramp = s.number("continuation_ramp", 0.0, 1e3, false, false, "τ over which κ rises from one stage to the next");
   const auto tmax = s.number("max_time", 0.0, 1e9, true, false, "cap of the compaction time, in τ");
@@ -346,7 +349,10 @@ void read_dem(const toml::table& root, Job& job) {
   if (pwin) o.phi_drift_window = *pwin;
   if (settle) o.settle_damping = *settle;
   if (settle_drift) o.settle_drift = *settle_drift;
-  if (cstart) o.continuation_start = *cstart;
+  // Above κ = 1e4 (the paper's κ) a run equilibrates at 1e4 first, then stiffens: 3.8–5.4× fewer steps at κ = 1e5
+  // than a direct run, Φ* consistent with it on the series means, each sample its κ = 1e4 Φ* less the elastic
+  // change (bench/RESULTS.md, 2026-12-14, eleventh session). An explicit 0 asks for the direct run.
+  o.continuation_start = cstart ? *cstart : (d.stiffness_level > kDirectStiffnessLimit ? kDirectStiffnessLimit : 0.0);
   if (cfactor) o.continuation_factor = *cfactor;
   if (cramp) o.continuation_ramp = *cramp;
   if (o.continuation_start > 0.0 && (o.continuation_start < 10.0 || o.continuation_start > d.stiffness_level))

@@ -13,7 +13,11 @@
 namespace phistar::engine::dem {
 
 double deviatoric_relaxation_time(const DemOptions& options) {
-  return options.deviatoric_relaxation_time > 0.0 ? options.deviatoric_relaxation_time : options.relaxation_time;
+  if (options.deviatoric_relaxation_time > 0.0) return options.deviatoric_relaxation_time;
+  // A continuation's stiffer stages hold C τ_s (the stress error per unit strain rate of the shape) at the first
+  // stage's value; the first stage (and a run without continuation) is the single-τ_c controller, bit for bit.
+  const double first = options.continuation_start, level = options.law.level();
+  return first > 0.0 && level > first * (1.0 + 1e-9) ? options.relaxation_time * (first / level) : options.relaxation_time;
 }
 
 double time_step(const DemOptions& options, double m_min, double r_min) {

@@ -55,14 +55,16 @@ struct DemOptions {
   /// the real relaxation is slower than τ_c: with 1 τ a C01-like packing (N = 1372, κ = 1e4) still had a 1e−2
   /// stress error after 180 τ; with 0.05 τ it met every criterion at 180 τ (FCC converges with either).
   double relaxation_time = 0.05;
-  /// τ of the controller for the deviatoric part of the stress error (each axis's error minus their mean), in τ;
-  /// 0 (the default): relaxation_time, the single-τ_c controller, bit for bit. The gain divides by the affine
-  /// stiffness C ∝ κ, right for the volume but not for the cell's shape, which a nearly rigid network follows only
-  /// by rearranging: at κ = 1e5 runs spend most of their τ with balanced forces and a deviatoric stress of ~1e−2
-  /// while Φ still creeps. A shorter τ here ends them sooner but cuts that creep short (bench/RESULTS.md,
-  /// 2026-12-14, eleventh session; κ = 1e5, τ_c · 1e4/κ = 0.005 τ): D10 2.7× fewer steps, Φ* −1e−5 ± 1.4e−4 over 16
-  /// samples, but D20 3.6× fewer and Φ* −1.5e−3 ± 5.5e−4 over 8 (√-scaled 0.016 τ: −1.3e−3 ± 6.4e−4); at κ = 1e4,
-  /// D10 −1.8e−4 at 0.01 τ and −5.3e−4 at 0.005 τ. Hence off by default.
+  /// τ of the controller for the deviatoric part of the stress error (each axis's error minus their mean), in τ.
+  /// 0 (the default): relaxation_time (the single-τ_c controller, bit for bit), except in the stiffer stages of a
+  /// stiffness continuation, which get relaxation_time · κ0/κ (κ0 = continuation_start, κ the current level). The
+  /// gain divides by the affine stiffness C ∝ κ, right for the volume but not for the cell's shape, which a nearly
+  /// rigid network follows only by rearranging: at κ = 1e5 a direct run spends most of its τ with balanced forces
+  /// and a deviatoric stress of ~1e−2 while Φ still creeps. Cutting that short in a direct run lowers Φ*
+  /// (bench/RESULTS.md, 2026-12-14, eleventh session; κ = 1e5, τ_s = 0.005 τ: D10 −1e−5 ± 1.4e−4 but D20 −1.5e−3 ±
+  /// 5.5e−4; at κ = 1e4, D10 −5.3e−4), while after a κ0 = 1e4 equilibrium the stiff stage only has to follow the
+  /// elastic change: D10 and D20 at κ = 1e5 3.8× and 4.7× fewer steps than direct runs, Φ* +2.8e−4 ± 1.4e−4 and
+  /// +2e−5 ± 6.3e−4 from them, each sample its κ = 1e4 Φ* − 2.5e−4 (D20 − 3.4e−4) to ±3e−5.
   double deviatoric_relaxation_time = 0.0;
   double max_strain_rate = 0.005;      ///< |ε̇| cap, in 1/τ
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
@@ -86,10 +88,12 @@ struct DemOptions {
   /// Stiffness continuation: the compaction starts at stiffness level κ = continuation_start (0: at the law's own)
   /// and, each time every criterion holds, multiplies κ by continuation_factor (the last stage at the law's κ), so
   /// the final state is an equilibrium at the law's stiffness. Each stage has its own time step (time_step_fraction
-  /// of its contact duration) and a fresh Φ-drift window. The idea: the creep towards jamming runs in τ while steps
-  /// per τ grow as √κ, so creep where steps are cheap. Measured per sample (bench/RESULTS.md, 2026-12-13): κ 1e4 →
-  /// 1e5 saves 1.4× steps for Φ* +2e−4 (the stiff stage creeps again once its contacts unload); 1e3 → 1e4 gives
-  /// Φ* +5.3e−4 (a soft first stage packs denser). Hence off by default.
+  /// of its contact duration) and a fresh Φ-drift window; the stiffer stages relax the cell's shape faster
+  /// (deviatoric_relaxation_time). Measured (bench/RESULTS.md): 1e3 → 1e4 gives Φ* +5.3e−4 (a soft first stage packs
+  /// denser); 1e4 → 1e5 with the stiffer stages' shape control (2026-12-14) 3.8–5.4× fewer steps than a direct run
+  /// and Φ* consistent with it, each sample its κ = 1e4 Φ* less the elastic change (without it, 2026-12-13: 1.4×,
+  /// the stiff stage crept again). Off in the engine's defaults; a job file above κ = 1e4 starts from 1e4 unless it
+  /// sets 0 (io/job.cpp).
   double continuation_start = 0.0;
   double continuation_factor = 10.0;
   /// τ over which κ rises geometrically from one stage to the next (dt following it). A jump by 10 at once unloads
@@ -153,7 +157,8 @@ struct DemSnapshot {
 /// radius (m_min = 1, r_min = 1/2 in the units of PROTOCOL.md §3).
 double time_step(const DemOptions& options, double m_min = 1.0, double r_min = 0.5);
 
-/// The controller's τ for the deviatoric part of the stress error: the option, or relaxation_time when it is 0.
+/// The controller's τ for the deviatoric part of the stress error at the law's current level: the option, or when it
+/// is 0, relaxation_time · min(1, κ0/κ) in a stiffness continuation from κ0 and relaxation_time otherwise.
 double deviatoric_relaxation_time(const DemOptions& options);
 
 class DemSystem {

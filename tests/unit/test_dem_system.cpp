@@ -184,15 +184,24 @@ TEST(DemSystem, FccUnderAnAxialStressLandsOnTheAffineCrystalWhateverTheShapeCont
   }
 }
 
-TEST(DemSystem, TheShapeControllerTimeIsTauCUnlessSet) {
+TEST(DemSystem, TheShapeControllerTimeIsTauCButInAContinuationsStifferStages) {
   DemOptions o;
   o.relaxation_time = 0.05;
   for (const double kappa : {1e3, 1e4, 1e5}) {
     o.law = {ContactModel::linear, kappa, 1.0};
     EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);  // the single-τ_c controller, bit for bit
   }
-  o.deviatoric_relaxation_time = 0.005;
-  EXPECT_EQ(deviatoric_relaxation_time(o), 0.005);
+  o.continuation_start = 1e4;  // stages from κ0 = 1e4: C τ_s held at its κ0 value
+  o.law = {ContactModel::linear, 1e4, 1.0};
+  EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
+  o.law = {ContactModel::linear, 1e5, 1.0};
+  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-15);
+  o.law = {ContactModel::hertz, std::pow(1e4, 1.5), 1.0};  // Hertz at κ0 itself (Ẽ^{2/3} with its round-off)
+  EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
+  o.law = {ContactModel::hertz, std::pow(1e5, 1.5), 1.0};
+  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-12);
+  o.deviatoric_relaxation_time = 0.02;  // an explicit value is used as it is
+  EXPECT_EQ(deviatoric_relaxation_time(o), 0.02);
 }
 
 TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocitiesAtItsRate) {

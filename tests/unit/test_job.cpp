@@ -122,6 +122,21 @@ deviatoric_relaxation_time = 0.02
 )", "shape.toml").dem_options().deviatoric_relaxation_time, 0.02);
 }
 
+TEST(ResolvedJob, AboveKappa1e4TheCompactionStartsWithAContinuationFrom1e4UnlessItIsSetTo0) {
+  const auto job = [](const std::string& dem) {
+    return io::parse_job("[system]\nn = 500\n[placement]\nphi = 0.05\n[agitation]\nphi = 0.6\ngrowth_rate = 0.01\n[dem]\n" + dem,
+                         "inline.toml");
+  };
+  EXPECT_EQ(job("stiffness = 1e5\n").dem_options().continuation_start, 1e4);
+  EXPECT_EQ(job("contact = \"hertz\"\nstiffness = 3e4\n").dem_options().continuation_start, 1e4);  // a level
+  EXPECT_EQ(job("stiffness = 1e4\n").dem_options().continuation_start, 0.0);
+  EXPECT_EQ(job("stiffness = 1e3\n").dem_options().continuation_start, 0.0);
+  EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 0\n").dem_options().continuation_start, 0.0);  // direct
+  EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 3e3\n").dem_options().continuation_start, 3e3);
+  const io::Job resolved = io::parse_job(job("stiffness = 1e5\n").to_toml(), "resolved.toml");
+  EXPECT_EQ(resolved.dem_options().continuation_start, 1e4);  // the resolved job says what ran
+}
+
 TEST(ResolvedJob, ExplicitSpeciesAreSortedAndNormalised) {
   const io::Job j = io::parse_job(R"(
 [system]
