@@ -109,7 +109,7 @@ stress = [1.2, 1, 1]
   EXPECT_EQ(b.dem_options().law.model, engine::dem::ContactModel::hertz);
   EXPECT_DOUBLE_EQ(b.dem_options().law.stiffness, 1e6);  // Ẽ = κ^{3/2}
   EXPECT_EQ(b.dem_options().target_stress[0], 1.2);
-  EXPECT_NE(text.find("deviatoric_relaxation_time = 0.0"), std::string::npos);  // automatic unless set
+  EXPECT_NE(text.find("deviatoric_relaxation_time = 0.0"), std::string::npos);  // the rule of DemOptions unless set
   EXPECT_EQ(io::parse_job(R"([system]
 n = 500
 [placement]
