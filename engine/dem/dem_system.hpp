@@ -63,8 +63,8 @@ struct DemOptions {
   /// and a deviatoric stress of ~1e−2 while Φ still creeps. Cutting that short in a direct run lowers Φ*
   /// (bench/RESULTS.md, 2026-12-14, eleventh session; κ = 1e5, τ_s = 0.005 τ: D10 −1e−5 ± 1.4e−4 but D20 −1.5e−3 ±
   /// 5.5e−4; at κ = 1e4, D10 −5.3e−4), while after a κ0 = 1e4 equilibrium the stiff stage only has to follow the
-  /// elastic change: D10 and D20 at κ = 1e5 3.8× and 4.7× fewer steps than direct runs, Φ* +2.8e−4 ± 1.4e−4 and
-  /// +2e−5 ± 6.3e−4 from them, each sample its κ = 1e4 Φ* − 2.5e−4 (D20 − 3.4e−4) to ±3e−5.
+  /// elastic change: D10 and D20 (16 samples each) at κ = 1e5 3.8× and 3.3× fewer steps than direct runs, Φ*
+  /// +2.8e−4 ± 1.4e−4 and +3.4e−4 ± 3.7e−4 from them, each sample its κ = 1e4 Φ* − 2.5e−4 (D20 − 3.4e−4) to ±5e−5.
   double deviatoric_relaxation_time = 0.0;
   double max_strain_rate = 0.005;      ///< |ε̇| cap, in 1/τ
   /// The seed's velocities are thermal (kT = 1), which in DEM units would be a kinetic pressure ≈ P: they are
@@ -90,7 +90,7 @@ struct DemOptions {
   /// the final state is an equilibrium at the law's stiffness. Each stage has its own time step (time_step_fraction
   /// of its contact duration) and a fresh Φ-drift window; the stiffer stages relax the cell's shape faster
   /// (deviatoric_relaxation_time). Measured (bench/RESULTS.md): 1e3 → 1e4 gives Φ* +5.3e−4 (a soft first stage packs
-  /// denser); 1e4 → 1e5 with the stiffer stages' shape control (2026-12-14) 3.8–5.4× fewer steps than a direct run
+  /// denser); 1e4 → 1e5 with the stiffer stages' shape control (2026-12-14) 3.3–5.9× fewer steps than a direct run
   /// and Φ* consistent with it, each sample its κ = 1e4 Φ* less the elastic change (without it, 2026-12-13: 1.4×,
   /// the stiff stage crept again). Off in the engine's defaults; a job file above κ = 1e4 starts from 1e4 unless it
   /// sets 0 (io/job.cpp).
