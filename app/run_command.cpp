@@ -176,14 +176,14 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   seed.state = {};  // scattered: rank 0 no longer needs the whole state
   restart.reset();
   const double interval = job.dem.progress_interval, cap = job.dem.max_time;
-  if (root)
+  if (root) {
+    const std::string stages = continuation_text(dem, options);
     std::printf("  dem         %s contacts, kappa = %g%s, dt = %.3g tau, controller tau_c %g (shape %.3g%s) tau; %s; "
                 "progress every %g tau, cap %g tau\n",
                 options.law.model == engine::dem::ContactModel::hertz ? "Hertz" : "linear", job.dem.stiffness_level,
-                continuation_text(dem, options).c_str(), dem.time_step(), options.relaxation_time,
-                engine::dem::deviatoric_relaxation_time(options),
-                continuation_text(dem, options).empty() ? "" : " in the last stage", partition->describe().c_str(),
-                interval, cap);
+                stages.c_str(), dem.time_step(), options.relaxation_time, engine::dem::deviatoric_relaxation_time(options),
+                stages.empty() ? "" : " in the last stage", partition->describe().c_str(), interval, cap);
+  }
   const auto dem0 = std::chrono::steady_clock::now();
   const double tau0 = dem.time();
   std::optional<TrajectoryWriter> trajectory;

@@ -172,17 +172,17 @@ void DemSystem::update_strain_rates() {
   // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out and put back
   // at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and chatters between the caps
   // when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
-  double held[3], mean = 0.0;  // errors with the dashpots' response taken out; their mean over the axes
+  double error[3], held[3], mean = 0.0;  // errors; with the dashpots' response taken out; its mean over the axes
   for (int a = 0; a < 3; ++a) {
-    held[a] = stress_(a, a) - options_.target_stress[a] + viscosity[a] * cell_.strain_rate[a];
+    error[a] = stress_(a, a) - options_.target_stress[a];
+    held[a] = error[a] + viscosity[a] * cell_.strain_rate[a];
     mean += held[a] / 3.0;
   }
   for (int a = 0; a < 3; ++a) {
-    const double error = stress_(a, a) - options_.target_stress[a];
     const double c = stiffness[a], gamma = viscosity[a];
     // One τ for both parts (the default): the single-τ_c expression as it always was, the same bits.
-    double rate = !(c > 0.0)             ? (error > 0.0 ? 1.0 : -1.0)
-                  : tau_shape == tau_mean ? (error + gamma * cell_.strain_rate[a]) / (c * tau_mean + gamma)
+    double rate = !(c > 0.0)             ? (error[a] > 0.0 ? 1.0 : -1.0)
+                  : tau_shape == tau_mean ? held[a] / (c * tau_mean + gamma)
                                           : mean / (c * tau_mean + gamma) + (held[a] - mean) / (c * tau_shape + gamma);
     rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
     cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rate;
