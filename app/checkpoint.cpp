@@ -41,6 +41,10 @@ std::string restart_identity(io::Job job) {
   job.series = {};
   job.output = {};
   job.dem.partition = io::DemSection{}.partition;
+  // When to stop and how often to report do not change the trajectory: a sample stopped at the time cap continues
+  // under a larger one.
+  job.dem.max_time = io::DemSection{}.max_time;
+  job.dem.progress_interval = io::DemSection{}.progress_interval;
   return job.to_toml();
 }
 

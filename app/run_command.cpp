@@ -255,6 +255,14 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     }
   }
 
+  // Stopped by the cap: the state at the cap is kept as a checkpoint, which a rerun with a larger max_time
+  // continues (bitwise the run with that cap from the start). Written before the statistics redistribute the grains.
+  if (!c.equilibrated && dem.steps() != last_checkpoint_steps) {
+    const std::string file = write_checkpoint(dir, comm, dem, job, sample, summary, wall_before + seconds_since(wall0));
+    if (root)
+      std::printf("  checkpoint  at %llu steps (the time cap): %s, kept for a rerun with a larger max_time\n",
+                  static_cast<unsigned long long>(dem.steps()), fs::path(file).filename().c_str());
+  }
   std::vector<double> sensitivity;
   const engine::dem::NetworkStatistics stats = dem.statistics(&sensitivity);
   StateOutput out;
@@ -331,7 +339,7 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  remove_checkpoints(dir);  // the sample is finished: its outputs say everything
+  if (c.equilibrated) remove_checkpoints(dir);  // the sample is finished: its outputs say everything
   print_statistics(stats);
   std::printf("  result      Phi* = %.6f   z* = %.3f   rattlers = %.2f %%   (%s after %.1f tau, %llu steps, %.1f s)\n",
               dem.packing_fraction(), z_star, 100.0 * rattler_fraction,
@@ -346,16 +354,21 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
 
 /// A sample whose outputs are complete and consistent: result.json parses, names the sample, holds Φ* and the
 /// statistics, and final.h5 reads back with the same Φ*. Anything else is redone.
-bool finished(const fs::path& dir, std::uint64_t sample, nlohmann::ordered_json& result) {
+/// What `dir` holds of sample `sample`: nothing usable, a finished sample (equilibrated, or stopped at a time cap at
+/// least `cap`), or one stopped by a smaller cap (continued from its checkpoint).
+enum class SampleState { absent, finished, capped };
+SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, nlohmann::ordered_json& result) {
   try {
     std::ifstream in(dir / "result.json");
-    if (!in) return false;
+    if (!in) return SampleState::absent;
     result = nlohmann::ordered_json::parse(in);
-    if (result.at("sample").get<std::uint64_t>() != sample || !result.contains("statistics")) return false;
+    if (result.at("sample").get<std::uint64_t>() != sample || !result.contains("statistics")) return SampleState::absent;
     const io::StateFile f = io::read_state_file((dir / "final.h5").string());
-    return f.observables.at("packing_fraction") == result.at("phi_star").get<double>();
+    if (f.observables.at("packing_fraction") != result.at("phi_star").get<double>()) return SampleState::absent;
+    return result.at("equilibrated").get<bool>() || result.at("tau").get<double>() >= cap ? SampleState::finished
+                                                                                            : SampleState::capped;
   } catch (const std::exception&) {
-    return false;
+    return SampleState::absent;
   }
 }
 
@@ -444,11 +457,16 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
     std::int32_t done = 0;
     status = 0;
     if (root) {
-      done = finished(dir, k, result);
+      const SampleState state = sample_state(dir, k, job.dem.max_time, result);
+      done = state == SampleState::finished;
       if (done)
-        std::printf("phistar run: %s sample %llu finished before (Phi* = %.6f): kept\n", job.name.c_str(),
-                    static_cast<unsigned long long>(k), result.at("phi_star").get<double>());
+        std::printf("phistar run: %s sample %llu finished before (Phi* = %.6f%s): kept\n", job.name.c_str(),
+                    static_cast<unsigned long long>(k), result.at("phi_star").get<double>(),
+                    result.at("equilibrated").get<bool>() ? "" : ", not equilibrated at the time cap");
       else {
+        if (state == SampleState::capped)
+          std::printf("phistar run: %s sample %llu stopped at the time cap before (tau %.1f): continuing to max_time = %g tau\n",
+                      job.name.c_str(), static_cast<unsigned long long>(k), result.at("tau").get<double>(), job.dem.max_time);
         try {
           std::error_code ec;
           fs::create_directories(dir, ec);

@@ -3,7 +3,8 @@
 # (SIGKILL to its whole process group) once two checkpoints exist; the rerun continues from the latest one and
 # writes bitwise the final state of an uninterrupted run — on 2 ranks, and on 1 rank from the 2-rank checkpoint.
 # A truncated or corrupted latest checkpoint is reported and the previous one is used, again bitwise. Checkpoints
-# do not change the trajectory, and a finished sample keeps none. The kill comes on a stiffness-continuation ramp. The trajectory file (a frame every 1500 steps)
+# do not change the trajectory; an equilibrated sample keeps none, one stopped by the time cap keeps its state there,
+# which a rerun with a larger max_time continues, bitwise. The kill comes on a stiffness-continuation ramp. The trajectory file (a frame every 1500 steps)
 # of a resumed run is bitwise the uninterrupted one's (frames after the checkpoint are dropped on resume).
 set -u
 phistar=$1
@@ -58,10 +59,24 @@ check "the settling drag switched on before the first checkpoint" \
   "grep -n 'settling\|checkpoint  at' '$work/a.log' | head -1 | grep -q settling"
 check "the second stiffness stage began, and checkpoints were taken on its ramp" \
   "grep -A100000 '^  stiffness' '$work/a.log' | grep -q 'checkpoint  at'"
-check "a finished sample keeps no checkpoint" "! ls '$work/a/sample-0000/' | grep -q checkpoint"
+check "a sample stopped by the time cap keeps its state at the cap as a checkpoint" \
+  "grep -q '(the time cap): checkpoint-' '$work/a.log' && ls '$work/a/sample-0000/' | grep -q '^checkpoint-.*\.h5\$'"
 "$phistar" run "$work/plain.toml" -o "$work/p" > "$work/p.log" 2>&1
 check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \
   "h5diff --exclude-path /parameters/ranks --exclude-path /parameters/job '$(final a)' '$(final p)' > /dev/null"
+
+# A larger cap continues the capped sample from its checkpoint (max_time does not change the trajectory), bitwise
+# the run made with that cap from the start; the same cap again keeps it.
+sed 's/^max_time = 40/max_time = 46/' "$work/job.toml" > "$work/longer.toml"
+cp -r "$work/a" "$work/x"
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/longer.toml" -o "$work/x" > "$work/x.log" 2>&1; rc=$?
+"$phistar" run "$work/longer.toml" -o "$work/l" > "$work/l.log" 2>&1
+check "a larger max_time continues the capped sample from its checkpoint at the cap" \
+  "[ $rc -eq 3 ] && grep -q 'stopped at the time cap before (tau 40.0): continuing to max_time = 46' '$work/x.log' && grep -q 'continuing from checkpoint-' '$work/x.log'"
+check "continued to the larger cap = one run with that cap, bitwise (the trajectory keeps the first run's job text)" \
+  "h5diff --exclude-path /parameters/ranks '$(final x)' '$(final l)' > /dev/null && h5diff --exclude-path /parameters/job '$work/x/sample-0000/trajectory.h5' '$work/l/sample-0000/trajectory.h5' > /dev/null"
+"$phistar" run "$work/longer.toml" -o "$work/x" > "$work/x2.log" 2>&1
+check "the same cap again keeps the sample" "grep -q 'finished before (Phi\* = [0-9.]*, not equilibrated at the time cap): kept' '$work/x2.log'"
 
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
 pid=$!
@@ -112,6 +127,7 @@ mkdir -p "$work/f3/sample-0000" && cp "$old/checkpoint-000000009004.h5" "$work/f
 "$phistar" run "$old/job.toml" -o "$work/f3" > "$work/f3.log" 2>&1; rc=$?
 check "a format-3 checkpoint (no stiffness stages) is continued to the end" \
   "[ $rc -eq 0 ] && grep -q 'continuing from checkpoint-000000009004.h5' '$work/f3.log' && grep -q '\"equilibrated\": true' '$work/f3/sample-0000/result.json'"
+check "an equilibrated sample keeps no checkpoint" "! ls '$work/f3/sample-0000/' | grep -q checkpoint"
 "$phistar" run "$work/job.toml" -o "$work/nothing-here" --resume 2> "$work/r.err"; rc=$?
 check "--resume with nothing to continue exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'holds no earlier run' '$work/r.err'"
 exit $fail
