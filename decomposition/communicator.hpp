@@ -21,7 +21,8 @@ namespace phistar::decomposition {
 /// sends messages up to 32 KB eagerly instead of by a rendezvous (its default is 4 KB): the ghost refresh of a
 /// few thousand grains per rank is one message of that size per neighbour per step (B10 on 2 ranks −8 %, N = 2916
 /// +8–14 % particle-steps/s; RESULTS.md, ninth session). 32 KB is vader's default fragment size, so no larger
-/// buffers are allocated. Other MPI libraries ignore the variable.
+/// buffers are allocated. Open MPI 5.0 renamed vader to sm and reads the vader_ names as aliases of the sm_ ones;
+/// other MPI libraries ignore the variable.
 void set_transport_defaults();
 
 /// MPI_Init / MPI_Finalize for the lifetime of the object (one per process).
