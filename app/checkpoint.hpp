@@ -37,8 +37,9 @@ std::string write_checkpoint(const std::filesystem::path& dir, const decompositi
                       const SeedSummary& seed, double wall_seconds);
 
 /// The latest checkpoint in `dir` that reads back whole (checksums), was made by this job (the resolved jobs agree
-/// but for name, description, [series], [output], the partition, max_time and progress_interval) and this sample; each one passed over is
-/// reported on rank 0's stderr with why and renamed *.rejected (so it never counts among the two kept).
+/// but for name, description, [series], [output], the partition, max_time and progress_interval) and this sample;
+/// each one passed over is reported on rank 0's stderr with why and renamed *.rejected (so it never counts among the
+/// two kept).
 std::optional<Restart> find_checkpoint(const std::filesystem::path& dir, const decomposition::Communicator& comm,
                                        const io::Job& job, std::uint64_t sample);
 

@@ -255,9 +255,11 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     }
   }
 
-  // Stopped by the cap: the state at the cap is kept as a checkpoint, which a rerun with a larger max_time
-  // continues (bitwise the run with that cap from the start). Written before the statistics redistribute the grains.
-  if (!c.equilibrated && dem.steps() != last_checkpoint_steps) {
+  // Stopped by the cap: the state at the cap is kept as a checkpoint (unless [output] turns them off), which a rerun
+  // with a larger max_time continues (bitwise the run with that cap from the start). Written before the statistics
+  // redistribute the grains.
+  const bool checkpoints = job.output.checkpoint_minutes > 0.0 || job.output.checkpoint_steps > 0;
+  if (!c.equilibrated && checkpoints && dem.steps() != last_checkpoint_steps) {
     const std::string file = write_checkpoint(dir, comm, dem, job, sample, summary, wall_before + seconds_since(wall0));
     if (root)
       std::printf("  checkpoint  at %llu steps (the time cap): %s, kept for a rerun with a larger max_time\n",
@@ -352,10 +354,10 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   return c.equilibrated ? 0 : kNotEquilibrated;
 }
 
-/// A sample whose outputs are complete and consistent: result.json parses, names the sample, holds Φ* and the
-/// statistics, and final.h5 reads back with the same Φ*. Anything else is redone.
-/// What `dir` holds of sample `sample`: nothing usable, a finished sample (equilibrated, or stopped at a time cap at
-/// least `cap`), or one stopped by a smaller cap (continued from its checkpoint).
+/// What `dir` holds of sample `sample`. Its outputs are complete and consistent when result.json parses, names the
+/// sample, holds Φ* and the statistics, and final.h5 reads back with the same Φ* (anything else is redone, from a
+/// checkpoint if there is one); such a sample is finished if it equilibrated or ran to a time cap of at least `cap`,
+/// and `capped` (continued from its checkpoint at the cap) if a smaller cap stopped it.
 enum class SampleState { absent, finished, capped };
 SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, nlohmann::ordered_json& result) {
   try {

@@ -65,6 +65,11 @@ check "a sample stopped by the time cap keeps its state at the cap as a checkpoi
 check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \
   "h5diff --exclude-path /parameters/ranks --exclude-path /parameters/job '$(final a)' '$(final p)' > /dev/null"
 
+sed 's/^checkpoint_steps = 0/checkpoint_steps = 0\ncheckpoint_minutes = 0/' "$work/plain.toml" > "$work/off.toml"
+"$phistar" run "$work/off.toml" -o "$work/o" > "$work/o.log" 2>&1
+check "with checkpoints off, a sample stopped by the cap keeps none" \
+  "grep -q '\"equilibrated\": false' '$work/o/sample-0000/result.json' && ! ls '$work/o/sample-0000/' | grep -q checkpoint"
+
 # A larger cap continues the capped sample from its checkpoint (max_time does not change the trajectory), bitwise
 # the run made with that cap from the start; the same cap again keeps it.
 sed 's/^max_time = 40/max_time = 46/' "$work/job.toml" > "$work/longer.toml"
