@@ -349,7 +349,7 @@ void read_dem(const toml::table& root, Job& job) {
   if (pwin) o.phi_drift_window = *pwin;
   if (settle) o.settle_damping = *settle;
   if (settle_drift) o.settle_drift = *settle_drift;
-  // Above κ = 1e4 (the paper's κ) a run equilibrates at 1e4 first, then stiffens: 3.3–5.9× fewer steps at κ = 1e5
+  // Above κ = 1e4 (the paper's κ) a run equilibrates at 1e4 first, then stiffens: 3.3–5.4× fewer steps at κ = 1e5
   // than a direct run, Φ* consistent with it on the series means, each sample its κ = 1e4 Φ* less the elastic
   // change (bench/RESULTS.md, 2026-12-14, eleventh session). An explicit 0 asks for the direct run.
   o.continuation_start = cstart ? *cstart : (d.stiffness_level > kDirectStiffnessLimit ? kDirectStiffnessLimit : 0.0);

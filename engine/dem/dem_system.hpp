@@ -90,7 +90,7 @@ struct DemOptions {
   /// the final state is an equilibrium at the law's stiffness. Each stage has its own time step (time_step_fraction
   /// of its contact duration) and a fresh Φ-drift window; the stiffer stages relax the cell's shape faster
   /// (deviatoric_relaxation_time). Measured (bench/RESULTS.md): 1e3 → 1e4 gives Φ* +5.3e−4 (a soft first stage packs
-  /// denser); 1e4 → 1e5 with the stiffer stages' shape control (2026-12-14) 3.3–5.9× fewer steps than a direct run
+  /// denser); 1e4 → 1e5 with the stiffer stages' shape control (2026-12-14) 3.3–5.4× fewer steps than a direct run
   /// and Φ* consistent with it, each sample its κ = 1e4 Φ* less the elastic change (without it, 2026-12-13: 1.4×,
   /// the stiff stage crept again). Off in the engine's defaults; a job file above κ = 1e4 starts from 1e4 unless it
   /// sets 0 (io/job.cpp).
