@@ -16,8 +16,8 @@ namespace phistar::app {
 namespace fs = std::filesystem;
 
 namespace {
-// 2: 18 exact sums (the affine viscosity); 3: settled_since; 4: stiffness_stages
-constexpr std::int64_t kFormat = 4;
+// 2: 18 exact sums (the affine viscosity); 3: settled_since; 4: stiffness_stages; 5: last_check (optional)
+constexpr std::int64_t kFormat = 5;
 
 /// FNV-1a over the bytes of the restart group (names and values, in name order), but the checksums themselves.
 std::int64_t globals_checksum(const io::StateFile& f) {
@@ -96,6 +96,11 @@ std::string write_checkpoint(const fs::path& dir, const decomposition::Communica
   auto& stages = f.checkpoint_values["stiffness_stages"];  // (κ, τ, steps) of each stage begun
   for (const auto& st : s.stages)
     stages.push_back(st.level), stages.push_back(st.time), stages.push_back(static_cast<double>(st.steps));
+  if (s.last_check) {  // (max force, stress error, kinetic energy, Φ drift, rattlers, contacts, max overlap)
+    const auto& c = *s.last_check;
+    f.checkpoint_values["last_check"] = {c.max_force, c.stress_error, c.kinetic_per_grain, c.phi_drift,
+                                         static_cast<double>(c.rattlers), static_cast<double>(c.contacts), c.max_overlap};
+  }
   auto& history = f.checkpoint_values["phi_history"];
   for (const auto& [t, phi] : s.phi_history) history.push_back(t), history.push_back(phi);
   f.checkpoint_values["seed"] = {seed.phi1, seed.collisions_per_grain, seed.growth_rate};
@@ -144,7 +149,7 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       const auto block = decomposition::GidBlock::of(comm, total);
       const io::StateFile f = io::read_state_rows(path, block.first, block.count);
       const std::int64_t format = one(f, "format");
-      if (format != kFormat && format != 3) throw std::runtime_error("written by another checkpoint format");
+      if (format < 3 || format > kFormat) throw std::runtime_error("written by another checkpoint format");
       if (one(f, "checksum_globals") != globals_checksum(f)) throw std::runtime_error("checksum mismatch (restart data)");
       if (one(f, "sample") != static_cast<std::int64_t>(sample)) throw std::runtime_error("made for another sample");
       if (restart_identity(io::parse_job(f.job_text, path)) != identity)
@@ -160,6 +165,13 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
         if (stages.empty() || stages.size() % 3 != 0) throw std::runtime_error("/checkpoint/stiffness_stages has the wrong length");
         for (std::size_t k = 0; k < stages.size(); k += 3)
           s.stages.push_back({stages[k], stages[k + 1], static_cast<std::uint64_t>(stages[k + 2])});
+      }
+      if (f.checkpoint_values.count("last_check")) {  // format 5, when a check had run
+        const auto& v = values(f, "last_check", 7);
+        engine::dem::EquilibriumCheck c;
+        c.max_force = v[0], c.stress_error = v[1], c.kinetic_per_grain = v[2], c.phi_drift = v[3];
+        c.rattlers = static_cast<std::size_t>(v[4]), c.contacts = static_cast<std::size_t>(v[5]), c.max_overlap = v[6];
+        s.last_check = c;  // (never equilibrated: the run stops there)
       }
       s.steps = static_cast<std::uint64_t>(one(f, "steps"));
       s.cell_fixed = one(f, "cell_fixed") != 0;
@@ -186,6 +198,14 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       why = e.what();
     }
     const bool bad = comm.any(!why.empty());
+    // Taken at or past this job's time cap (a run with a larger cap, or the state at an earlier cap when result.json
+    // is missing): a run from it would end later than this job's does. Passed over, but kept for a larger cap.
+    if (!bad && r.snapshot.time >= job.dem.max_time) {
+      if (comm.rank() == 0)
+        std::printf("phistar run: %s: taken at tau %.1f, not before this job's max_time = %g tau: kept, not used\n",
+                    fs::path(path).filename().c_str(), r.snapshot.time, job.dem.max_time);
+      continue;
+    }
     if (!bad && comm.sum(rows_sum) == stored) return r;
     // Set aside, not deleted (it may be evidence) and no longer counted among the checkpoints of this sample.
     if (comm.rank() == 0) {

@@ -467,7 +467,8 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
                     result.at("equilibrated").get<bool>() ? "" : ", not equilibrated at the time cap");
       else {
         if (state == SampleState::capped)
-          std::printf("phistar run: %s sample %llu stopped at the time cap before (tau %.1f): continuing to max_time = %g tau\n",
+          std::printf("phistar run: %s sample %llu stopped at the time cap before (tau %.1f): on to max_time = %g tau, "
+                      "from its latest checkpoint if one is kept\n",
                       job.name.c_str(), static_cast<unsigned long long>(k), result.at("tau").get<double>(), job.dem.max_time);
         try {
           std::error_code ec;

@@ -4,7 +4,8 @@
 # job (only the system, the seeding and κ set; every [dem] key at its default) run for SAMPLES samples; the table
 # lists whether each sample equilibrated, its steps, τ, Φ*, z* and rattler fraction.
 # Usage: bench/convergence_matrix.sh [OUTDIR (default a temporary folder)] [SAMPLES (default 2)]
-# Env:   PHISTAR (default build/app/phistar); RANKS (default 1: the samples run one after the other).
+# Env:   PHISTAR (default build/app/phistar); RANKS (default 1): ranks per sample (the samples run one after the
+#        other either way).
 set -euo pipefail
 
 out=${1:-$(mktemp -d /tmp/phistar_matrix.XXXXXX)}
@@ -13,6 +14,7 @@ phistar=${PHISTAR:-build/app/phistar}
 ranks=${RANKS:-1}
 [ -x "$phistar" ] || { echo "$0: no $phistar (build first, or set PHISTAR)" >&2; exit 2; }
 mkdir -p "$out"
+echo "jobs, logs and outputs in $out" >&2
 
 # name | [system] lines | [placement] + [agitation] lines
 cases=(
@@ -32,14 +34,14 @@ for c in "${cases[@]}"; do
     printf '[job]\nname = "%s-k%s"\nseed = 1\n[system]\n%b\n%b\n[dem]\nstiffness = %s\n[series]\nsamples = %s\n' \
       "$name" "$kappa" "$system" "$seeding" "$kappa" "$samples" > "$job"
     if [ "$ranks" -gt 1 ]; then
-      mpirun -np "$ranks" "$phistar" run "$job" -o "$out/$name-k$kappa" > "$out/$name-k$kappa.log" 2>&1 || true
+      mpirun -np "$ranks" --oversubscribe "$phistar" run "$job" -o "$out/$name-k$kappa" > "$out/$name-k$kappa.log" 2>&1 || true
     else
       "$phistar" run "$job" -o "$out/$name-k$kappa" > "$out/$name-k$kappa.log" 2>&1 || true
     fi
     for ((k = 0; k < samples; ++k)); do
       result=$(printf '%s/%s-k%s/sample-%04d/result.json' "$out" "$name" "$kappa" "$k")
       if [ -f "$result" ]; then
-        /usr/bin/env python3 - "$result" "$name" "$kappa" "$k" <<'EOF'
+        /usr/bin/env python3 - "$result" "$name" "$kappa" "$k" <<'EOF' || echo "| $name | $kappa | $k | **unreadable** $result | | | | | | |"
 import json, sys
 r = json.load(open(sys.argv[1]))
 print(f"| {sys.argv[2]} | {sys.argv[3]} | {sys.argv[4]} | {'yes' if r['equilibrated'] else '**no**'} | {r['steps']} | "

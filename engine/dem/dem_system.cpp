@@ -64,6 +64,7 @@ void DemSystem::restore(const DemSnapshot& snapshot) {
   final_level_ = options_.law.level();
   stages_ = snapshot.stages;
   if (stages_.empty()) stages_.push_back({final_level_, 0.0, 0});
+  if (snapshot.last_check) last_check_ = *snapshot.last_check, has_check_ = true;  // (checked_ stays false)
   options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
   set_up();
   // The forces and sums of the saved step, not recomputed: they hold the strain rates of that step.
@@ -81,6 +82,7 @@ DemSnapshot DemSystem::snapshot(bool with_grains) const {
   s.stages = stages_;
   s.phi_history.assign(phi_history_.begin(), phi_history_.end());
   s.sums = sums_.v;
+  if (has_check_) s.last_check = last_check_;
   return s;
 }
 
@@ -328,7 +330,7 @@ EquilibriumCheck DemSystem::check() {
     set_stage(std::min(final_level_, stages_.back().level * options_.continuation_factor));
     c.equilibrated = false;
   }
-  last_check_ = c, checked_ = true;
+  last_check_ = c, checked_ = true, has_check_ = true;
   return c;
 }
 

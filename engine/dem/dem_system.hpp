@@ -25,6 +25,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -151,6 +152,9 @@ struct DemSnapshot {
   std::array<FixedPoint, GrainSums::kSize> sums{};
   double settled_since = -1.0;  ///< time the settling drag switched on (−1: not yet)
   std::vector<StiffnessStage> stages;  ///< the continuation's stages so far (empty: one stage at the law's κ)
+  /// The last check() before the save, which a run that stops before the next check reports (a time cap just after
+  /// the save); none in a snapshot taken before any check or read from an older checkpoint.
+  std::optional<EquilibriumCheck> last_check;
 };
 
 /// The DEM time step: options.time_step_fraction of the contact duration of two grains of the smallest mass and
@@ -261,6 +265,7 @@ class DemSystem {
   double settled_since_ = -1.0;  ///< DemOptions::settle_damping: when it switched on (−1: not yet)
   EquilibriumCheck last_check_;  ///< the last check() (none yet: not equilibrated)
   bool checked_ = false;         ///< whether check() ran in this object (a restored system resumes without one)
+  bool has_check_ = false;       ///< whether last_check_ holds a check (of this object, or of the saved system)
   /// The runs' common loop: steps to each grid time and checks there, until `go_on` says stop or a check passes.
   template <typename GoOn>
   EquilibriumCheck run_while(GoOn go_on);

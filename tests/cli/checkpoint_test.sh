@@ -77,11 +77,23 @@ cp -r "$work/a" "$work/x"
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/longer.toml" -o "$work/x" > "$work/x.log" 2>&1; rc=$?
 "$phistar" run "$work/longer.toml" -o "$work/l" > "$work/l.log" 2>&1
 check "a larger max_time continues the capped sample from its checkpoint at the cap" \
-  "[ $rc -eq 3 ] && grep -q 'stopped at the time cap before (tau 40.0): continuing to max_time = 46' '$work/x.log' && grep -q 'continuing from checkpoint-' '$work/x.log'"
+  "[ $rc -eq 3 ] && grep -q 'stopped at the time cap before (tau 40.0): on to max_time = 46 tau' '$work/x.log' && grep -q 'continuing from checkpoint-' '$work/x.log'"
 check "continued to the larger cap = one run with that cap, bitwise (the trajectory keeps the first run's job text)" \
   "h5diff --exclude-path /parameters/ranks '$(final x)' '$(final l)' > /dev/null && h5diff --exclude-path /parameters/job '$work/x/sample-0000/trajectory.h5' '$work/l/sample-0000/trajectory.h5' > /dev/null"
 "$phistar" run "$work/longer.toml" -o "$work/x" > "$work/x2.log" 2>&1
 check "the same cap again keeps the sample" "grep -q 'finished before (Phi\* = [0-9.]*, not equilibrated at the time cap): kept' '$work/x2.log'"
+# A cap just past the saved one (no check on the way: the saved last check is reported), and a rerun that finds no
+# result.json beside the checkpoint at the cap (killed while writing the outputs): that checkpoint is passed over.
+sed 's/^max_time = 40/max_time = 40.2/' "$work/job.toml" > "$work/nudge.toml"
+cp -r "$work/a" "$work/y"
+"$phistar" run "$work/nudge.toml" -o "$work/y" > "$work/y.log" 2>&1
+"$phistar" run "$work/nudge.toml" -o "$work/n" > "$work/n.log" 2>&1
+check "continued past the cap without a check on the way = one run with that cap, bitwise (the last check restored)" \
+  "grep -q 'continuing from checkpoint-' '$work/y.log' && h5diff --exclude-path /parameters/ranks '$(final y)' '$(final n)' > /dev/null && [ \"\$(grep -o '\"criteria\".*' '$work/y/sample-0000/result.json')\" = \"\$(grep -o '\"criteria\".*' '$work/n/sample-0000/result.json')\" ]"
+cp -r "$work/a" "$work/z" && rm "$work/z/sample-0000/result.json"
+"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/z" > "$work/z.log" 2>&1
+check "a checkpoint at or past the job's cap is passed over (kept), the one before it used, bitwise" \
+  "grep -q 'not before this job.s max_time = 40 tau: kept, not used' '$work/z.log' && grep -q 'continuing from checkpoint-' '$work/z.log' && same a z"
 
 "$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
 pid=$!
