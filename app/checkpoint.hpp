@@ -37,9 +37,10 @@ std::string write_checkpoint(const std::filesystem::path& dir, const decompositi
                       const SeedSummary& seed, double wall_seconds);
 
 /// The latest checkpoint in `dir` that reads back whole (checksums), was made by this job (the resolved jobs agree
-/// but for name, description, [series], [output], the partition, max_time and progress_interval) and this sample;
-/// each one passed over is reported on rank 0's stderr with why and renamed *.rejected (so it never counts among the
-/// two kept).
+/// but for name, description, [series], [output], the partition, max_time and progress_interval), this sample, and
+/// taken before the job's time cap; each unusable one passed over is reported on rank 0's stderr with why and renamed
+/// *.rejected (so it never counts among the two kept), one at or past the cap is passed over with a line on stdout
+/// and kept (a rerun with a larger cap continues from it).
 std::optional<Restart> find_checkpoint(const std::filesystem::path& dir, const decomposition::Communicator& comm,
                                        const io::Job& job, std::uint64_t sample);
 

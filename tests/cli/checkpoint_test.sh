@@ -4,8 +4,9 @@
 # writes bitwise the final state of an uninterrupted run — on 2 ranks, and on 1 rank from the 2-rank checkpoint.
 # A truncated or corrupted latest checkpoint is reported and the previous one is used, again bitwise. Checkpoints
 # do not change the trajectory; an equilibrated sample keeps none, one stopped by the time cap keeps its state there,
-# which a rerun with a larger max_time continues, bitwise. The kill comes on a stiffness-continuation ramp. The trajectory file (a frame every 1500 steps)
-# of a resumed run is bitwise the uninterrupted one's (frames after the checkpoint are dropped on resume).
+# which a rerun with a larger max_time continues, bitwise. The kill comes on a stiffness-continuation ramp. The
+# trajectory file (a frame every 1500 steps) of a resumed run is bitwise the uninterrupted one's (frames after the
+# checkpoint are dropped on resume).
 set -u
 phistar=$1
 mpiexec=$2
