@@ -256,10 +256,10 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
   }
 
   // Stopped by the cap: the state at the cap is kept as a checkpoint (unless [output] turns them off), which a rerun
-  // with a larger max_time continues (bitwise the run with that cap from the start). Written before the statistics
-  // redistribute the grains.
+  // with a larger max_time continues (bitwise the run with that cap from the start). The loop above took at least
+  // one step since its last checkpoint (a restart never begins at the cap: find_checkpoint passes those over).
   const bool checkpoints = job.output.checkpoint_minutes > 0.0 || job.output.checkpoint_steps > 0;
-  if (!c.equilibrated && checkpoints && dem.steps() != last_checkpoint_steps) {
+  if (!c.equilibrated && checkpoints) {
     const std::string file = write_checkpoint(dir, comm, dem, job, sample, summary, wall_before + seconds_since(wall0));
     if (root)
       std::printf("  checkpoint  at %llu steps (the time cap): %s, kept for a rerun with a larger max_time\n",

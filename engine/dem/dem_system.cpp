@@ -64,7 +64,7 @@ void DemSystem::restore(const DemSnapshot& snapshot) {
   final_level_ = options_.law.level();
   stages_ = snapshot.stages;
   if (stages_.empty()) stages_.push_back({final_level_, 0.0, 0});
-  if (snapshot.last_check) last_check_ = *snapshot.last_check, has_check_ = true;  // (checked_ stays false)
+  if (snapshot.last_check) last_check_ = *snapshot.last_check, has_check_ = true;
   options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
   set_up();
   // The forces and sums of the saved step, not recomputed: they hold the strain rates of that step.
@@ -330,7 +330,7 @@ EquilibriumCheck DemSystem::check() {
     set_stage(std::min(final_level_, stages_.back().level * options_.continuation_factor));
     c.equilibrated = false;
   }
-  last_check_ = c, checked_ = true, has_check_ = true;
+  last_check_ = c, has_check_ = true;
   return c;
 }
 
@@ -380,7 +380,7 @@ std::vector<ContactRecord> DemSystem::contacts() {
 
 template <typename GoOn>
 EquilibriumCheck DemSystem::run_while(GoOn go_on) {
-  if (!checked_ && steps_ == 0) check();  // the grid's first point, t = 0
+  if (!has_check_ && steps_ == 0) check();  // the grid's first point, t = 0
   while (!last_check_.equilibrated && go_on()) {
     const double next = kCheckInterval * (std::floor(time_ / kCheckInterval) + 1.0);
     while (time_ < next && go_on()) observed_step();

@@ -264,7 +264,6 @@ class DemSystem {
   bool cell_fixed_ = false;
   double settled_since_ = -1.0;  ///< DemOptions::settle_damping: when it switched on (−1: not yet)
   EquilibriumCheck last_check_;  ///< the last check() (none yet: not equilibrated)
-  bool checked_ = false;         ///< whether check() ran in this object (a restored system resumes without one)
   bool has_check_ = false;       ///< whether last_check_ holds a check (of this object, or of the saved system)
   /// The runs' common loop: steps to each grid time and checks there, until `go_on` says stop or a check passes.
   template <typename GoOn>
