@@ -46,12 +46,15 @@ std::string lammps_data(const io::StateFile& f, const std::string& source) {
   int types = 0;
   for (int sp : s.species) types = std::max(types, sp + 1);
   const double d_min = s.size() ? *std::min_element(s.diameter.begin(), s.diameter.end()) : 1.0;
-  // masses ∝ d³ with the smallest grain's mass 1: density = m / (π d³ / 6) = 6 / (π d_min³) for every grain
+  // masses ∝ d³ with the smallest grain's mass 1: density = m / (π d³ / 6) = 6 / (π d_min³) for
+  // every grain
   const double density = 6.0 / (std::numbers::pi * d_min * d_min * d_min);
   std::ostringstream o;
   o << "LAMMPS data file from phistar (" << source << "), atom_style sphere\n\n"
-    << s.size() << " atoms\n" << types << " atom types\n\n"
-    << "0 " << g17(L[0]) << " xlo xhi\n0 " << g17(L[1]) << " ylo yhi\n0 " << g17(L[2]) << " zlo zhi\n\n"
+    << s.size() << " atoms\n"
+    << types << " atom types\n\n"
+    << "0 " << g17(L[0]) << " xlo xhi\n0 " << g17(L[1]) << " ylo yhi\n0 " << g17(L[2])
+    << " zlo zhi\n\n"
     << "Atoms # sphere\n\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
     o << s.id[i] + 1 << " " << s.species[i] + 1 << " " << g17(s.diameter[i]) << " " << g17(density);
@@ -68,11 +71,13 @@ std::string lammps_data(const io::StateFile& f, const std::string& source) {
 }
 }  // namespace
 
-int export_command(const std::string& state_path, const std::string& format, const std::string& output) {
+int export_command(const std::string& state_path, const std::string& format,
+                   const std::string& output) {
   io::StateFile f;
   try {
     if (format != "xyz" && format != "lammps-data")
-      throw std::runtime_error("--format " + format + ": allowed: xyz (extended XYZ), lammps-data (atom_style sphere)");
+      throw std::runtime_error("--format " + format +
+                               ": allowed: xyz (extended XYZ), lammps-data (atom_style sphere)");
     io::check_writable(output);
     f = io::read_state_file(state_path);
   } catch (const std::exception& e) {
@@ -88,7 +93,8 @@ int export_command(const std::string& state_path, const std::string& format, con
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  std::printf("phistar export: %s (%zu grains) -> %s (%s)\n", state_path.c_str(), f.state.size(), output.c_str(), format.c_str());
+  std::printf("phistar export: %s (%zu grains) -> %s (%s)\n", state_path.c_str(), f.state.size(),
+              output.c_str(), format.c_str());
   return 0;
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-/// phistar: the command line. Subcommands map one to one onto the stages of PROTOCOL.md; each returns the
-/// process status (0 done, 2 bad input, 1 failure).
+/// phistar: the command line. Subcommands map one to one onto the stages of PROTOCOL.md; each
+/// returns the process status (0 done, 2 bad input, 1 failure).
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -12,52 +12,67 @@
 #include "communicator.hpp"
 #include "export_command.hpp"
 #include "run_command.hpp"
-#include "stats_command.hpp"
 #include "seed_command.hpp"
+#include "stats_command.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App cli{"phistar — maximum random packing fraction Φ* of sphere mixtures (Roux, Chevoir & Toussaint)"};
+  CLI::App cli{
+      "phistar — maximum random packing fraction Φ* of sphere mixtures (Roux, Chevoir & "
+      "Toussaint)"};
   cli.set_version_flag("--version", phistar::kVersion);
   cli.require_subcommand(1);
 
   std::string job, output;
   std::uint64_t sample = 0;
-  auto* seed = cli.add_subcommand("seed", "place and agitate (serial Lubachevsky–Stillinger stage); write an H5MD state");
+  auto* seed = cli.add_subcommand(
+      "seed", "place and agitate (serial Lubachevsky–Stillinger stage); write an H5MD state");
   seed->add_option("job", job, "job file (TOML)")->required();
   seed->add_option("-o,--output", output, "output HDF5 file (H5MD 1.1 layout)")->required();
-  seed->add_option("--sample", sample, "sample index k: the random stream of the job seed")->default_val(0);
+  seed->add_option("--sample", sample, "sample index k: the random stream of the job seed")
+      ->default_val(0);
 
   std::string outdir;
-  auto* run = cli.add_subcommand("run", "seed, then DEM compaction to equilibrium; write OUTDIR/sample-KKKK/{final.h5,result.json}");
+  auto* run = cli.add_subcommand(
+      "run",
+      "seed, then DEM compaction to equilibrium; write OUTDIR/sample-KKKK/{final.h5,result.json}");
   run->add_option("job", job, "job file (TOML) with a [dem] table")->required();
   run->add_option("-o,--output", outdir, "output directory")->required();
   std::optional<std::uint64_t> only_sample;
   std::optional<std::int64_t> samples;
-  auto* one = run->add_option("--sample", only_sample, "run only sample k (random stream k of the job seed)");
-  run->add_option("--samples", samples, "number of samples M of the series (default: the job's [series] samples)")
+  auto* one = run->add_option("--sample", only_sample,
+                              "run only sample k (random stream k of the job seed)");
+  run->add_option("--samples", samples,
+                  "number of samples M of the series (default: the job's [series] samples)")
       ->check(CLI::PositiveNumber)
       ->excludes(one);
   bool resume = false;
   run->add_flag("--resume", resume,
-                "continue an interrupted run in OUTDIR (finished samples kept, the others from their latest valid "
-                "checkpoint); an error if OUTDIR holds nothing to continue. A plain rerun continues the same way");
+                "continue an interrupted run in OUTDIR (finished samples kept, the others from "
+                "their latest valid "
+                "checkpoint); an error if OUTDIR holds nothing to continue. A plain rerun "
+                "continues the same way");
   std::optional<int> ranks_per_sample;
-  run->add_option("--ranks-per-sample", ranks_per_sample,
-                  "ensemble mode: groups of R ranks run different samples at once (R divides the rank count)");
+  run->add_option(
+      "--ranks-per-sample", ranks_per_sample,
+      "ensemble mode: groups of R ranks run different samples at once (R divides the rank count)");
 
   std::string state, stats_json;
-  auto* stats = cli.add_subcommand("stats", "contact-network statistics of a saved final state (any number of MPI ranks)");
+  auto* stats = cli.add_subcommand(
+      "stats", "contact-network statistics of a saved final state (any number of MPI ranks)");
   stats->add_option("state", state, "final.h5 written by phistar run")->required();
   stats->add_option("-o,--output", stats_json, "also write the statistics as JSON");
 
   std::string format, export_out;
-  auto* exp = cli.add_subcommand("export", "write a state file as extended XYZ or a LAMMPS data file (for OVITO)");
+  auto* exp = cli.add_subcommand(
+      "export", "write a state file as extended XYZ or a LAMMPS data file (for OVITO)");
   exp->add_option("state", state, "state file (seed, final.h5 or checkpoint)")->required();
-  exp->add_option("--format", format, "xyz (extended XYZ) or lammps-data (atom_style sphere)")->required();
+  exp->add_option("--format", format, "xyz (extended XYZ) or lammps-data (atom_style sphere)")
+      ->required();
   exp->add_option("-o,--output", export_out, "output file")->required();
 
-  auto* check = cli.add_subcommand("check", "validate a job file and print the resolved job (all defaults filled)");
+  auto* check = cli.add_subcommand(
+      "check", "validate a job file and print the resolved job (all defaults filled)");
   check->add_option("job", job, "job file (TOML)")->required();
 
   try {
@@ -71,10 +86,14 @@ int main(int argc, char** argv) {
   if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
     try {
-      return *run ? phistar::app::run_command(job, outdir, only_sample, samples, ranks_per_sample, resume) : phistar::app::stats_command(state, stats_json);
+      return *run ? phistar::app::run_command(job, outdir, only_sample, samples, ranks_per_sample,
+                                              resume)
+                  : phistar::app::stats_command(state, stats_json);
     } catch (const std::exception& e) {
-      // Past the point where ranks agree on errors: one rank's failure would leave the others waiting.
-      std::fprintf(stderr, "error (rank %d): %s\n", phistar::decomposition::Communicator::world().rank(), e.what());
+      // Past the point where ranks agree on errors: one rank's failure would leave the others
+      // waiting.
+      std::fprintf(stderr, "error (rank %d): %s\n",
+                   phistar::decomposition::Communicator::world().rank(), e.what());
       phistar::decomposition::Communicator::world().abort(1);
     }
   }

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// `phistar run JOB.toml -o OUTDIR` (alone or under `mpirun -np K`): seeding (the serial LS stage, on rank 0),
-/// scatter, then the DEM compaction to equilibrium on every rank of MPI_COMM_WORLD; rank 0 writes
-/// OUTDIR/sample-KKKK/final.h5 and result.json and prints progress lines and Φ*, z*, the rattler fraction.
-/// Collective: every rank calls it (MPI initialised by the caller).
+/// `phistar run JOB.toml -o OUTDIR` (alone or under `mpirun -np K`): seeding (the serial LS stage,
+/// on rank 0), scatter, then the DEM compaction to equilibrium on every rank of MPI_COMM_WORLD;
+/// rank 0 writes OUTDIR/sample-KKKK/final.h5 and result.json and prints progress lines and Φ*, z*,
+/// the rattler fraction. Collective: every rank calls it (MPI initialised by the caller).
 #pragma once
 
 #include <cstdint>
@@ -11,16 +11,18 @@
 
 namespace phistar::app {
 
-/// Runs sample `only_sample`, or the series k = 0 … M−1 (M from `samples`, else the job's [series] samples) and
-/// writes OUTDIR/series.csv (a row per sample, then mean and standard deviation). Samples whose outputs are
-/// complete and consistent are kept, not redone, so an interrupted series resumes losing at most the sample in
-/// flight. Exit status: 0 all equilibrated; 3 some stopped at the time cap without equilibrium (outputs written,
-/// marked so); 2 bad input; 1 other failure.
-/// Ensemble mode: with `ranks_per_sample` R (dividing the K ranks), K/R groups run different samples at once,
-/// each on its own R ranks — the same results as one after the other, bit for bit.
-/// Each sample takes a checkpoint as [output] asks and continues from its latest valid one when rerun (on any number
-/// of ranks, bit for bit). `resume`: OUTDIR must already hold outputs of a run (else exit 2).
-int run_command(const std::string& job_path, const std::string& outdir, std::optional<std::uint64_t> only_sample,
-                std::optional<std::int64_t> samples, std::optional<int> ranks_per_sample, bool resume);
+/// Runs sample `only_sample`, or the series k = 0 … M−1 (M from `samples`, else the job's [series]
+/// samples) and writes OUTDIR/series.csv (a row per sample, then mean and standard deviation).
+/// Samples whose outputs are complete and consistent are kept, not redone, so an interrupted series
+/// resumes losing at most the sample in flight. Exit status: 0 all equilibrated; 3 some stopped at
+/// the time cap without equilibrium (outputs written, marked so); 2 bad input; 1 other failure.
+/// Ensemble mode: with `ranks_per_sample` R (dividing the K ranks), K/R groups run different
+/// samples at once, each on its own R ranks — the same results as one after the other, bit for bit.
+/// Each sample takes a checkpoint as [output] asks and continues from its latest valid one when
+/// rerun (on any number of ranks, bit for bit). `resume`: OUTDIR must already hold outputs of a run
+/// (else exit 2).
+int run_command(const std::string& job_path, const std::string& outdir,
+                std::optional<std::uint64_t> only_sample, std::optional<std::int64_t> samples,
+                std::optional<int> ranks_per_sample, bool resume);
 
 }  // namespace phistar::app

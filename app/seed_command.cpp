@@ -20,7 +20,8 @@ constexpr int kBadInput = 2;
 int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& r) {
   // Failures of the stage that trace back to one job key are reported against that key's line.
   auto blame = [&](const std::string& key, const std::string& value, const char* what) {
-    std::fprintf(stderr, "error: %s\n", io::JobError(job.file, job.line_of(key), key, value, what).what());
+    std::fprintf(stderr, "error: %s\n",
+                 io::JobError(job.file, job.line_of(key), key, value, what).what());
     return kBadInput;
   };
   try {
@@ -38,18 +39,21 @@ int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& r) 
 void print_seed_summary(const io::Job& job, const engine::SeedReport& r) {
   const auto& c = job.system.composition;
   const std::int64_t n2 = c.species.size() > 1 ? c.species.back().count : 0;
-  std::printf("  grains      N = %lld (N2 = %lld large, D/d = %g, p = %.4f)\n", static_cast<long long>(c.total()),
-              static_cast<long long>(n2), c.max_diameter(), job.system.large_fraction);
-  std::printf("  placement   %s at phi0 = %g\n", job.placement.kind == engine::PlacementKind::fcc ? "FCC" : "random",
+  std::printf("  grains      N = %lld (N2 = %lld large, D/d = %g, p = %.4f)\n",
+              static_cast<long long>(c.total()), static_cast<long long>(n2), c.max_diameter(),
+              job.system.large_fraction);
+  std::printf("  placement   %s at phi0 = %g\n",
+              job.placement.kind == engine::PlacementKind::fcc ? "FCC" : "random",
               job.placement.phi);
   if (job.agitation.mode == engine::AgitationMode::mix)
     std::printf("  agitation   elastic mixing at phi = %.12f\n", r.packing_fraction);
   else
-    std::printf("  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d run%s)\n", r.packing_fraction, r.growth_rate,
-                r.iterations, r.iterations > 1 ? "s to hit the collision target" : "");
-  std::printf("  collisions  %.1f per grain (%llu in all) in %.2f s (%.2f M/s)\n", r.collisions_per_particle,
-              static_cast<unsigned long long>(r.counters.collisions), r.agitation_seconds,
-              r.counters.collisions / r.agitation_seconds / 1e6);
+    std::printf("  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d run%s)\n",
+                r.packing_fraction, r.growth_rate, r.iterations,
+                r.iterations > 1 ? "s to hit the collision target" : "");
+  std::printf("  collisions  %.1f per grain (%llu in all) in %.2f s (%.2f M/s)\n",
+              r.collisions_per_particle, static_cast<unsigned long long>(r.counters.collisions),
+              r.agitation_seconds, r.counters.collisions / r.agitation_seconds / 1e6);
   std::printf("  pressure    Z = PV/NkT = %.4f\n", r.reduced_pressure);
 }
 
@@ -60,9 +64,12 @@ int check_command(const std::string& job_path) {
       std::fputs(jobs.front().to_toml().c_str(), stdout);
       return 0;
     }
-    std::printf("# %s: a sweep of %zu series, each run by `phistar run` in OUTDIR/<folder>/\n", job_path.c_str(), jobs.size());
+    std::printf("# %s: a sweep of %zu series, each run by `phistar run` in OUTDIR/<folder>/\n",
+                job_path.c_str(), jobs.size());
     for (const auto& job : jobs) std::printf("#   %s\n", job.sweep_label.c_str());
-    for (const auto& job : jobs) std::printf("\n# ---- series %s (folder %s)\n%s", job.name.c_str(), job.sweep_label.c_str(), job.to_toml().c_str());
+    for (const auto& job : jobs)
+      std::printf("\n# ---- series %s (folder %s)\n%s", job.name.c_str(), job.sweep_label.c_str(),
+                  job.to_toml().c_str());
     return 0;
   } catch (const io::JobError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -96,7 +103,8 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  std::printf("phistar seed: %s (sample %llu)\n", job.name.c_str(), static_cast<unsigned long long>(sample));
+  std::printf("phistar seed: %s (sample %llu)\n", job.name.c_str(),
+              static_cast<unsigned long long>(sample));
   print_seed_summary(job, r);
   std::printf("  wrote       %s\n", output.c_str());
   return 0;

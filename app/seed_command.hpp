@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-/// `phistar seed JOB.toml -o OUT.h5`: placement + agitation (the serial LS stage) and the H5MD state file.
-/// `phistar check JOB.toml`: validation only; prints the resolved job.
+/// `phistar seed JOB.toml -o OUT.h5`: placement + agitation (the serial LS stage) and the H5MD
+/// state file. `phistar check JOB.toml`: validation only; prints the resolved job.
 #pragma once
 
 #include <cstdint>
@@ -11,8 +11,8 @@
 
 namespace phistar::app {
 
-/// Runs the seeding stage of `job`; on an error traced to a job key prints it in the job-file format and returns
-/// 2, else returns 0 with `out` filled.
+/// Runs the seeding stage of `job`; on an error traced to a job key prints it in the job-file
+/// format and returns 2, else returns 0 with `out` filled.
 int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& out);
 /// Prints the summary lines of a seeding run.
 void print_seed_summary(const io::Job& job, const engine::SeedReport& r);

@@ -15,7 +15,8 @@ namespace phistar::app {
 std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows) {
   std::int64_t sum = 0;
   for (const auto& g : rows) {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the record's bytes (its padding is zeroed)
+    std::uint64_t h =
+        1469598103934665603ull;  // FNV-1a over the record's bytes (its padding is zeroed)
     const auto* b = reinterpret_cast<const unsigned char*>(&g);
     for (std::size_t k = 0; k < sizeof g; ++k) h = (h ^ b[k]) * 1099511628211ull;
     sum += static_cast<std::int64_t>((h ^ (h >> 32)) & 0xffffffffu);
@@ -24,7 +25,8 @@ std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows) {
 }
 
 std::int64_t write_dem_state(const std::string& path, const decomposition::Communicator& comm,
-                             const engine::dem::DemSystem& dem, io::StateFile f, const StateOutput& extra) {
+                             const engine::dem::DemSystem& dem, io::StateFile f,
+                             const StateOutput& extra) {
   const std::uint64_t total = dem.grains();
   const auto rows = decomposition::grains_by_gid_block(comm, dem.particles(), total);
   const auto block = decomposition::GidBlock::of(comm, total);
@@ -39,10 +41,11 @@ std::int64_t write_dem_state(const std::string& path, const decomposition::Commu
   for (const auto& [name, values] : extra.grain_values)
     f.grain_values[name] = decomposition::values_by_gid_block(comm, dem.particles(), values, total);
   io::FileSlice slice;
-  const auto contacts = decomposition::contacts_by_gid_block(comm, extra.contacts, total, slice.first_contact,
-                                                             slice.total_contacts);
+  const auto contacts = decomposition::contacts_by_gid_block(
+      comm, extra.contacts, total, slice.first_contact, slice.total_contacts);
   f.contact_pairs.clear(), f.contact_force.clear();
-  for (const auto& c : contacts) f.contact_pairs.push_back({c.a, c.b}), f.contact_force.push_back(c.force);
+  for (const auto& c : contacts)
+    f.contact_pairs.push_back({c.a, c.b}), f.contact_force.push_back(c.force);
   slice.mpi_comm = comm.native();
   slice.first = comm.rank() == 0;
   slice.first_row = block.first;
@@ -54,7 +57,8 @@ std::int64_t write_dem_state(const std::string& path, const decomposition::Commu
 }
 
 TrajectoryWriter::TrajectoryWriter(std::string path, const decomposition::Communicator& comm,
-                                   const engine::dem::DemSystem& dem, const std::string& job_text, bool restarted)
+                                   const engine::dem::DemSystem& dem, const std::string& job_text,
+                                   bool restarted)
     : path_(std::move(path)), comm_(comm), dem_(dem) {
   if (!restarted) {
     create(job_text);
@@ -72,10 +76,13 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const decomposition::Commun
   }
   if (!comm_.any(!ok)) return;  // collective: no rank opens the file before rank 0 has closed it
   const std::string aside = path_ + ".broken-" + std::to_string(dem.steps());
-  if (comm_.rank() == 0) {  // kept aside, not overwritten: its frames may still be readable by other tools
+  if (comm_.rank() ==
+      0) {  // kept aside, not overwritten: its frames may still be readable by other tools
     std::error_code ec;
     std::filesystem::rename(path_, aside, ec);
-    std::fprintf(stderr, "phistar run: %s: cannot continue this trajectory (%s); kept as %s, a new one starts at step %llu\n",
+    std::fprintf(stderr,
+                 "phistar run: %s: cannot continue this trajectory (%s); kept as %s, a new one "
+                 "starts at step %llu\n",
                  path_.c_str(), why.c_str(), aside.c_str(),
                  static_cast<unsigned long long>(dem.steps()));
   }
@@ -97,7 +104,8 @@ io::FileSlice TrajectoryWriter::slice() const {
 void TrajectoryWriter::create(const std::string& job_text) {
   const auto rows = decomposition::grains_by_gid_block(comm_, dem_.particles(), dem_.grains());
   io::TrajectoryGrains st;
-  for (const auto& g : rows) st.diameter.push_back(2.0 * g.radius), st.species.push_back(g.species), st.id.push_back(g.gid);
+  for (const auto& g : rows)
+    st.diameter.push_back(2.0 * g.radius), st.species.push_back(g.species), st.id.push_back(g.gid);
   io::create_trajectory(path_, slice(), st, job_text);
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// A distributed DEM state written as one H5MD file by every rank together (parallel HDF5): the grains and
-/// contacts go to contiguous gid blocks (decomposition/gid_blocks.hpp) and each rank writes its slice — nothing is
-/// gathered on one rank, and the file is the same bytes of data whatever the number of ranks. Collective.
+/// A distributed DEM state written as one H5MD file by every rank together (parallel HDF5): the
+/// grains and contacts go to contiguous gid blocks (decomposition/gid_blocks.hpp) and each rank
+/// writes its slice — nothing is gathered on one rank, and the file is the same bytes of data
+/// whatever the number of ranks. Collective.
 #pragma once
 
 #include <map>
@@ -15,26 +16,31 @@
 namespace phistar::app {
 
 struct StateOutput {
-  /// Per-grain values in the owned order of `dem` (e.g. volume_sensitivity), written as /particles/all/<name>.
+  /// Per-grain values in the owned order of `dem` (e.g. volume_sensitivity), written as
+  /// /particles/all/<name>.
   std::map<std::string, std::vector<double>> grain_values;
-  std::vector<engine::dem::ContactRecord> contacts;  ///< this rank's share (each pair once over all ranks)
-  bool restart_data = false;  ///< also reduced positions, forces and masses (what a checkpoint needs)
+  std::vector<engine::dem::ContactRecord>
+      contacts;  ///< this rank's share (each pair once over all ranks)
+  bool restart_data =
+      false;  ///< also reduced positions, forces and masses (what a checkpoint needs)
 };
 
-/// `shared` holds the part of the file that is the same on every rank (observables, arrays, job text, ranks,
-/// checkpoint group); the grains come from `dem`. Returns the checksum of the grain rows written (summed over
-/// the ranks, the same on every rank).
+/// `shared` holds the part of the file that is the same on every rank (observables, arrays, job
+/// text, ranks, checkpoint group); the grains come from `dem`. Returns the checksum of the grain
+/// rows written (summed over the ranks, the same on every rank).
 std::int64_t write_dem_state(const std::string& path, const decomposition::Communicator& comm,
-                             const engine::dem::DemSystem& dem, io::StateFile shared, const StateOutput& extra);
+                             const engine::dem::DemSystem& dem, io::StateFile shared,
+                             const StateOutput& extra);
 
-/// The sample's trajectory (io/trajectory_file.hpp): a frame of the positions (each rank its gid block), box, Φ and
-/// stress whenever frame() is called. Collective.
+/// The sample's trajectory (io/trajectory_file.hpp): a frame of the positions (each rank its gid
+/// block), box, Φ and stress whenever frame() is called. Collective.
 class TrajectoryWriter {
  public:
-  /// A fresh run creates the file and writes the frame of its first state; a restarted one keeps the frames up to
-  /// its step and goes on (a new file, said on rank 0's stderr, when the old one cannot be read).
-  TrajectoryWriter(std::string path, const decomposition::Communicator& comm, const engine::dem::DemSystem& dem,
-                   const std::string& job_text, bool restarted);
+  /// A fresh run creates the file and writes the frame of its first state; a restarted one keeps
+  /// the frames up to its step and goes on (a new file, said on rank 0's stderr, when the old one
+  /// cannot be read).
+  TrajectoryWriter(std::string path, const decomposition::Communicator& comm,
+                   const engine::dem::DemSystem& dem, const std::string& job_text, bool restarted);
   void frame();
 
  private:
@@ -45,8 +51,8 @@ class TrajectoryWriter {
   const engine::dem::DemSystem& dem_;
 };
 
-/// Order-independent checksum of grain rows (each row hashed to 32 bits, then summed: the sum over gid blocks of
-/// any rank count is the same number).
+/// Order-independent checksum of grain rows (each row hashed to 32 bits, then summed: the sum over
+/// gid blocks of any rank count is the same number).
 std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows);
 
 }  // namespace phistar::app

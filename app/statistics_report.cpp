@@ -20,7 +20,8 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
   const int S = st.species;
   nlohmann::ordered_json z, zr, x0, F, F2, Frms, family, sensitivity;
   for (int i = 0; i < S; ++i) {
-    for (int j = 0; j < S; ++j) z[pair_label(i, j)] = st.z(i, j), zr[pair_label(i, j)] = st.z_random(i, j);
+    for (int j = 0; j < S; ++j)
+      z[pair_label(i, j)] = st.z(i, j), zr[pair_label(i, j)] = st.z_random(i, j);
     x0[std::to_string(i + 1)] = st.x0(i);
     sensitivity[std::to_string(i + 1)] = st.sensitivity_mean[i];
     for (int j = i; j < S; ++j) {
@@ -44,7 +45,10 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
           {"F2", F2},
           {"F_rms_over_mean", Frms},
           {"mean_force", st.mean_force},
-          {"force_histogram", {{"bin_width", st.histogram_bin}, {"of", "f / <f>, last bin open"}, {"counts", st.histogram}}},
+          {"force_histogram",
+           {{"bin_width", st.histogram_bin},
+            {"of", "f / <f>, last bin open"},
+            {"counts", st.histogram}}},
           {"stress_from_contacts", matrix(st.stress)},
           {"fabric", matrix(st.fabric)},
           {"fabric_deviator", matrix(st.fabric_deviator())},
@@ -52,10 +56,16 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
           {"q6", st.order.q6},
           {"bonds", st.order.bonds},
           {"crystal_like_fraction", st.order.crystal_fraction()},
-          {"order_thresholds", {{"bond", "distance < r_i + r_j + 0.2 d_min"}, {"connection", "q6(i).q6(j) > 0.7"}, {"crystal_like", ">= 8 connections"}}},
+          {"order_thresholds",
+           {{"bond", "distance < r_i + r_j + 0.2 d_min"},
+            {"connection", "q6(i).q6(j) > 0.7"},
+            {"crystal_like", ">= 8 connections"}}},
           {"z_random_mixing", zr},
-          {"g_largest", {{"species", st.g_largest.species + 1}, {"diameter", st.g_largest.diameter},
-                         {"r_over_D", st.g_largest.r}, {"g", st.g_largest.g}}},
+          {"g_largest",
+           {{"species", st.g_largest.species + 1},
+            {"diameter", st.g_largest.diameter},
+            {"r_over_D", st.g_largest.r},
+            {"g", st.g_largest.g}}},
           {"force_free_small_fraction", small_grains > 0 ? st.x0(0) : 0.0}};
 }
 
@@ -81,22 +91,26 @@ std::map<std::string, double> statistics_observables(const engine::dem::NetworkS
 
 void print_statistics(const engine::dem::NetworkStatistics& st) {
   const int S = st.species;
-  std::printf("  contacts    Nc = %lld force-carrying, z* = %.4f, Nc - 3(N'-1) = %lld, rattlers %lld",
-              static_cast<long long>(st.contacts), st.z_star(), static_cast<long long>(st.isostatic_excess()),
-              static_cast<long long>(st.rattlers_total()));
-  for (int i = 0; i < S; ++i) std::printf("%s x0_%d = %.2f %%", i == 0 ? " (" : ",", i + 1, 100.0 * st.x0(i));
+  std::printf(
+      "  contacts    Nc = %lld force-carrying, z* = %.4f, Nc - 3(N'-1) = %lld, rattlers %lld",
+      static_cast<long long>(st.contacts), st.z_star(),
+      static_cast<long long>(st.isostatic_excess()), static_cast<long long>(st.rattlers_total()));
+  for (int i = 0; i < S; ++i)
+    std::printf("%s x0_%d = %.2f %%", i == 0 ? " (" : ",", i + 1, 100.0 * st.x0(i));
   std::printf(")\n  z_ij       ");
   for (int i = 0; i < S; ++i)
     for (int j = 0; j < S; ++j) std::printf(" z%d%d = %.3f", i + 1, j + 1, st.z(i, j));
   std::printf("\n  forces     ");
   for (int i = 0; i < S; ++i)
     for (int j = i; j < S; ++j)
-      std::printf(" F%d%d = %.3f (std/mean %.2f, rms/mean %.2f)", i + 1, j + 1, st.force_mean[i * S + j],
-                  st.force_width[i * S + j], st.force_rms[i * S + j]);
-  std::printf("  [P d^2]\n  order       Q6 = %.4f over %lld bonds, crystal-like grains %.2f %%", st.order.q6,
-              static_cast<long long>(st.order.bonds), 100.0 * st.order.crystal_fraction());
+      std::printf(" F%d%d = %.3f (std/mean %.2f, rms/mean %.2f)", i + 1, j + 1,
+                  st.force_mean[i * S + j], st.force_width[i * S + j], st.force_rms[i * S + j]);
+  std::printf("  [P d^2]\n  order       Q6 = %.4f over %lld bonds, crystal-like grains %.2f %%",
+              st.order.q6, static_cast<long long>(st.order.bonds),
+              100.0 * st.order.crystal_fraction());
   if (S > 1)
-    std::printf(", z%d%d / random mixing = %.3f", S, S, st.z(S - 1, S - 1) / st.z_random(S - 1, S - 1));
+    std::printf(", z%d%d / random mixing = %.3f", S, S,
+                st.z(S - 1, S - 1) / st.z_random(S - 1, S - 1));
   std::printf("\n");
 }
 

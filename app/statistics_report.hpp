@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// How the contact-network statistics of a final state are reported: a JSON block for result.json, scalar
-/// observables for the H5MD file, and a few summary lines on stdout. Species are labelled from 1 (smallest), so
-/// "z_12" is the mean number of contacts of a small grain with large ones, as in the paper.
+/// How the contact-network statistics of a final state are reported: a JSON block for result.json,
+/// scalar observables for the H5MD file, and a few summary lines on stdout. Species are labelled
+/// from 1 (smallest), so "z_12" is the mean number of contacts of a small grain with large ones, as
+/// in the paper.
 #pragma once
 
 #include <map>
@@ -14,8 +15,8 @@
 namespace phistar::app {
 
 nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st);
-/// z_ij, x0_i, F_ij, F2_ij, F_rms_over_mean_ij, contacts, isostatic_excess, fabric_deviator_norm, q6,
-/// crystal_like_fraction as H5MD observables (z* is written by the run as coordination_star).
+/// z_ij, x0_i, F_ij, F2_ij, F_rms_over_mean_ij, contacts, isostatic_excess, fabric_deviator_norm,
+/// q6, crystal_like_fraction as H5MD observables (z* is written by the run as coordination_star).
 std::map<std::string, double> statistics_observables(const engine::dem::NetworkStatistics& st);
 void print_statistics(const engine::dem::NetworkStatistics& st);
 

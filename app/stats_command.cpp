@@ -30,12 +30,15 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
     try {
       f = io::read_state_file(state_path);
       if (f.contact_pairs.empty() && f.observables.count("equilibrated") == 0)
-        throw std::runtime_error(state_path + ": not a DEM final state (no /observables/equilibrated): a seed file?");
+        throw std::runtime_error(
+            state_path + ": not a DEM final state (no /observables/equilibrated): a seed file?");
       job_text = f.job_text;
       options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
       edges = f.edges;
       for (int a = 0; a < 3; ++a)
-        if (auto it = f.observables.find("strain_rate_" + std::to_string(a + 1)); it != f.observables.end()) rate[a] = it->second;
+        if (auto it = f.observables.find("strain_rate_" + std::to_string(a + 1));
+            it != f.observables.end())
+          rate[a] = it->second;
       if (!json_path.empty()) io::check_writable(json_path);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
@@ -49,23 +52,26 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   comm.broadcast(rate);
   if (!root) options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
   options.initial_velocity_scale = 1.0;  // the stored velocities as they are
-  // The forces at the stiffness the state was left at (a stiffness continuation cut short by the cap ends softer
-  // than the job's κ), without a continuation of its own.
-  if (auto it = f.observables.find("stiffness_level"); root && it != f.observables.end()) level = it->second;
+  // The forces at the stiffness the state was left at (a stiffness continuation cut short by the
+  // cap ends softer than the job's κ), without a continuation of its own.
+  if (auto it = f.observables.find("stiffness_level"); root && it != f.observables.end())
+    level = it->second;
   comm.broadcast(std::span<double>(&level, 1));
   if (level > 0.0) options.law.stiffness = options.law.stiffness_at(level);
   options.continuation_start = 0.0;
-  auto partition = std::make_shared<decomposition::RankGrid>(decomposition::RankGrid::dims_for(comm.size(), edges));
+  auto partition = std::make_shared<decomposition::RankGrid>(
+      decomposition::RankGrid::dims_for(comm.size(), edges));
   decomposition::MpiDomain domain(comm, partition);
   engine::dem::DemSystem dem(f.state, options, domain, edges);
   dem.set_strain_rate(rate);
   const engine::dem::NetworkStatistics st = dem.statistics();
   if (!root) return 0;
-  std::printf("phistar stats: %s (%zu grains, Phi = %.6f, %d rank%s)\n", state_path.c_str(), dem.grains(),
-              dem.packing_fraction(), comm.size(), comm.size() > 1 ? "s" : "");
+  std::printf("phistar stats: %s (%zu grains, Phi = %.6f, %d rank%s)\n", state_path.c_str(),
+              dem.grains(), dem.packing_fraction(), comm.size(), comm.size() > 1 ? "s" : "");
   print_statistics(st);
   if (!json_path.empty()) {
-    const nlohmann::ordered_json j = {{"file", state_path}, {"phi", dem.packing_fraction()}, {"statistics", statistics_json(st)}};
+    const nlohmann::ordered_json j = {
+        {"file", state_path}, {"phi", dem.packing_fraction()}, {"statistics", statistics_json(st)}};
     try {
       io::write_text_atomically(json_path, j.dump(2) + "\n");
     } catch (const std::exception& e) {

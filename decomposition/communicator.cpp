@@ -27,12 +27,13 @@ void broadcast_vector(std::vector<T>& v, MPI_Datatype type, int width, int root,
   if (n > 0) MPI_Bcast(v.data(), as_count(n * static_cast<std::uint64_t>(width)), type, root, comm);
 }
 
-
 /// Offsets (size + 1) → MPI's int counts and displacements.
-void counts_of(const std::vector<std::size_t>& offset, std::vector<int>& count, std::vector<int>& displ) {
+void counts_of(const std::vector<std::size_t>& offset, std::vector<int>& count,
+               std::vector<int>& displ) {
   const std::size_t ranks = offset.size() - 1;
   count.resize(ranks), displ.resize(ranks);
-  for (std::size_t r = 0; r < ranks; ++r) count[r] = as_count(offset[r + 1] - offset[r]), displ[r] = as_count(offset[r]);
+  for (std::size_t r = 0; r < ranks; ++r)
+    count[r] = as_count(offset[r + 1] - offset[r]), displ[r] = as_count(offset[r]);
 }
 
 void sum_fixed(void* in, void* inout, int* len, MPI_Datatype*) {
@@ -66,7 +67,9 @@ Communicator Communicator::world() {
   return Communicator(reinterpret_cast<void*>(MPI_COMM_WORLD), rank, size);
 }
 
-Communicator Communicator::self() { return Communicator(reinterpret_cast<void*>(MPI_COMM_SELF), 0, 1); }
+Communicator Communicator::self() {
+  return Communicator(reinterpret_cast<void*>(MPI_COMM_SELF), 0, 1);
+}
 
 Communicator Communicator::split(int colour) const {
   MPI_Comm out;
@@ -124,14 +127,15 @@ std::int64_t Communicator::sum(std::int64_t value) const {
 }
 
 void Communicator::sum(std::span<std::int64_t> values) const {
-  MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_INT64_T, MPI_SUM, as_comm(comm_));
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_INT64_T, MPI_SUM,
+                as_comm(comm_));
 }
 
 void Communicator::sum(std::span<engine::dem::FixedPoint> values) const {
   if (size_ == 1 || values.empty()) return;
   static_assert(sizeof(engine::dem::FixedPoint) == 16);
-  // MPI has no 128-bit integer: a 16-byte contiguous type and a commutative user operation (integer addition
-  // is associative, so the reduction tree cannot change the result).
+  // MPI has no 128-bit integer: a 16-byte contiguous type and a commutative user operation (integer
+  // addition is associative, so the reduction tree cannot change the result).
   static MPI_Datatype type = [] {
     MPI_Datatype t;
     MPI_Type_contiguous(16, MPI_BYTE, &t);
@@ -173,19 +177,22 @@ std::vector<std::byte> Communicator::exchange(const std::vector<std::byte>& send
   counts_of(send_offset, scount, sdispl);
   MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, as_comm(comm_));
   recv_offset.assign(size_ + 1, 0);
-  for (int r = 0; r < size_; ++r) recv_offset[r + 1] = recv_offset[r] + static_cast<std::size_t>(rcount[r]);
+  for (int r = 0; r < size_; ++r)
+    recv_offset[r + 1] = recv_offset[r] + static_cast<std::size_t>(rcount[r]);
   std::vector<std::byte> recv(recv_offset.back());
   exchange(send, send_offset, recv, recv_offset);
   return recv;
 }
 
-void Communicator::exchange(const std::vector<std::byte>& send, const std::vector<std::size_t>& send_offset,
-                            std::vector<std::byte>& recv, const std::vector<std::size_t>& recv_offset) const {
+void Communicator::exchange(const std::vector<std::byte>& send,
+                            const std::vector<std::size_t>& send_offset,
+                            std::vector<std::byte>& recv,
+                            const std::vector<std::size_t>& recv_offset) const {
   std::vector<int> scount, sdispl, rcount, rdispl;
   counts_of(send_offset, scount, sdispl);
   counts_of(recv_offset, rcount, rdispl);
-  MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_BYTE, recv.data(), rcount.data(), rdispl.data(),
-                MPI_BYTE, as_comm(comm_));
+  MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_BYTE, recv.data(), rcount.data(),
+                rdispl.data(), MPI_BYTE, as_comm(comm_));
 }
 
 struct PendingExchange::Requests {
@@ -206,7 +213,9 @@ PendingExchange& PendingExchange::operator=(PendingExchange&& other) noexcept {
 PendingExchange::~PendingExchange() {
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (!finalized) finish();  // (after MPI_Finalize, e.g. while an exception unwinds, there is nothing to wait for)
+  if (!finalized)
+    finish();  // (after MPI_Finalize, e.g. while an exception unwinds, there is nothing to wait
+               // for)
 }
 
 void PendingExchange::finish() {
@@ -223,11 +232,14 @@ bool PendingExchange::test() {
   return done != 0;
 }
 
-void Communicator::start_exchange(std::span<const std::byte> send, const std::vector<std::size_t>& send_offset,
-                                  std::span<std::byte> recv, const std::vector<std::size_t>& recv_offset,
+void Communicator::start_exchange(std::span<const std::byte> send,
+                                  const std::vector<std::size_t>& send_offset,
+                                  std::span<std::byte> recv,
+                                  const std::vector<std::size_t>& recv_offset,
                                   PendingExchange& pending) const {
   std::vector<MPI_Request>& list = pending.requests().list;
-  constexpr int kTag = 0x5048;  // the messages between two ranks are matched in the order they were started
+  constexpr int kTag =
+      0x5048;  // the messages between two ranks are matched in the order they were started
   const MPI_Comm c = as_comm(comm_);
   // Receives first, so that a message finds its buffer posted.
   for (int r = 0; r < size_; ++r)
@@ -254,9 +266,11 @@ std::vector<double> Communicator::allgather(const std::vector<double>& mine) con
   std::vector<int> counts(size_), displ(size_);
   MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, as_comm(comm_));
   std::size_t total = 0;
-  for (int r = 0; r < size_; ++r) displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
+  for (int r = 0; r < size_; ++r)
+    displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
   std::vector<double> out(total);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, out.data(), counts.data(), displ.data(), MPI_DOUBLE, as_comm(comm_));
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, out.data(), counts.data(), displ.data(), MPI_DOUBLE,
+                 as_comm(comm_));
   return out;
 }
 
@@ -266,9 +280,11 @@ std::vector<std::byte> Communicator::gather(const std::vector<std::byte>& mine, 
   MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, as_comm(comm_));
   std::size_t total = 0;
   if (rank_ == root)
-    for (int r = 0; r < size_; ++r) displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
+    for (int r = 0; r < size_; ++r)
+      displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
   std::vector<std::byte> out(total);
-  MPI_Gatherv(mine.data(), n, MPI_BYTE, out.data(), counts.data(), displ.data(), MPI_BYTE, root, as_comm(comm_));
+  MPI_Gatherv(mine.data(), n, MPI_BYTE, out.data(), counts.data(), displ.data(), MPI_BYTE, root,
+              as_comm(comm_));
   return out;
 }
 

@@ -4,7 +4,8 @@
 namespace phistar::decomposition {
 
 GidBlock GidBlock::of(const Communicator& comm, std::uint64_t total) {
-  const auto r = static_cast<std::uint64_t>(comm.rank()), p = static_cast<std::uint64_t>(comm.size());
+  const auto r = static_cast<std::uint64_t>(comm.rank()),
+             p = static_cast<std::uint64_t>(comm.size());
   GidBlock b;
   b.total = total;
   b.first = total * r / p;
@@ -22,20 +23,24 @@ int GidBlock::owner(std::int64_t gid, std::uint64_t total, int ranks) {
   return static_cast<int>(r);
 }
 
-std::vector<engine::dem::GrainRecord> grains_by_gid_block(const Communicator& comm, const engine::dem::DemParticles& p,
+std::vector<engine::dem::GrainRecord> grains_by_gid_block(const Communicator& comm,
+                                                          const engine::dem::DemParticles& p,
                                                           std::uint64_t total) {
   std::vector<engine::dem::GrainRecord> mine(p.owned);
   for (std::size_t i = 0; i < p.owned; ++i) mine[i] = p.record(i);
-  auto out = to_gid_blocks(comm, mine, total, [](const auto& g) { return g.gid; },
-                           [](const auto& a, const auto& b) { return a.gid < b.gid; });
+  auto out = to_gid_blocks(
+      comm, mine, total, [](const auto& g) { return g.gid; },
+      [](const auto& a, const auto& b) { return a.gid < b.gid; });
   const GidBlock block = GidBlock::of(comm, total);
   bool whole = out.size() == block.count;
-  for (std::size_t k = 0; whole && k < out.size(); ++k) whole = out[k].gid == static_cast<std::int64_t>(block.first + k);
+  for (std::size_t k = 0; whole && k < out.size(); ++k)
+    whole = out[k].gid == static_cast<std::int64_t>(block.first + k);
   if (!whole) throw std::runtime_error("the grains' gids are not 0 … N − 1, each once");
   return out;
 }
 
-std::vector<double> values_by_gid_block(const Communicator& comm, const engine::dem::DemParticles& p,
+std::vector<double> values_by_gid_block(const Communicator& comm,
+                                        const engine::dem::DemParticles& p,
                                         const std::vector<double>& values, std::uint64_t total) {
   struct Value {
     std::int64_t gid;
@@ -43,19 +48,20 @@ std::vector<double> values_by_gid_block(const Communicator& comm, const engine::
   };
   std::vector<Value> mine(p.owned);
   for (std::size_t i = 0; i < p.owned; ++i) mine[i] = {p.gid[i], values.at(i)};
-  const auto sorted = to_gid_blocks(comm, mine, total, [](const Value& v) { return v.gid; },
-                                    [](const Value& a, const Value& b) { return a.gid < b.gid; });
+  const auto sorted = to_gid_blocks(
+      comm, mine, total, [](const Value& v) { return v.gid; },
+      [](const Value& a, const Value& b) { return a.gid < b.gid; });
   std::vector<double> out(sorted.size());
   for (std::size_t k = 0; k < sorted.size(); ++k) out[k] = sorted[k].value;
   return out;
 }
 
-std::vector<engine::dem::ContactRecord> contacts_by_gid_block(const Communicator& comm,
-                                                              const std::vector<engine::dem::ContactRecord>& contacts,
-                                                              std::uint64_t grains, std::uint64_t& first,
-                                                              std::uint64_t& all) {
-  auto out = to_gid_blocks(comm, contacts, grains, [](const auto& c) { return c.a; },
-                           [](const auto& x, const auto& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+std::vector<engine::dem::ContactRecord> contacts_by_gid_block(
+    const Communicator& comm, const std::vector<engine::dem::ContactRecord>& contacts,
+    std::uint64_t grains, std::uint64_t& first, std::uint64_t& all) {
+  auto out = to_gid_blocks(
+      comm, contacts, grains, [](const auto& c) { return c.a; },
+      [](const auto& x, const auto& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
   const std::vector<double> counts = comm.allgather({static_cast<double>(out.size())});
   first = 0, all = 0;
   for (int r = 0; r < comm.size(); ++r) {

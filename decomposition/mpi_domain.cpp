@@ -33,7 +33,8 @@ std::vector<std::size_t> scaled(const std::vector<std::size_t>& offset, std::siz
 MpiDomain::MpiDomain(Communicator comm, std::shared_ptr<const Partition> partition)
     : comm_(std::move(comm)), partition_(std::move(partition)) {
   if (partition_->ranks() != comm_.size())
-    throw std::invalid_argument("MPI domain: " + partition_->describe() + " for " + std::to_string(comm_.size()) + " ranks");
+    throw std::invalid_argument("MPI domain: " + partition_->describe() + " for " +
+                                std::to_string(comm_.size()) + " ranks");
   send_offset_.assign(comm_.size() + 1, 0);
   recv_offset_.assign(comm_.size() + 1, 0);
   send_vec3_bytes_ = send_offset_, recv_vec3_bytes_ = recv_offset_;
@@ -60,7 +61,8 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double r
   std::vector<std::size_t> arrived_offset;
   const auto arrived = comm_.exchange(out, scaled(count, sizeof(GrainRecord)), arrived_offset);
   p.retain_owned([&](std::size_t i) { return owner[i] == self; });
-  for (std::size_t k = 0; k < arrived.size() / sizeof(GrainRecord); ++k) p.append(get<GrainRecord>(arrived, k));
+  for (std::size_t k = 0; k < arrived.size() / sizeof(GrainRecord); ++k)
+    p.append(get<GrainRecord>(arrived, k));
   p.owned = p.size();
 
   // Ghost plan: each owned grain to every rank whose region lies within its radius + reach.
@@ -84,24 +86,29 @@ void MpiDomain::redistribute(DemParticles& p, const PeriodicCell& cell, double r
   const auto ghosts = comm_.exchange(out, scaled(send_offset_, sizeof(GrainRecord)), ghost_bytes);
   recv_offset_ = ghost_bytes;
   for (auto& o : recv_offset_) o /= sizeof(GrainRecord);
-  send_vec3_bytes_ = scaled(send_offset_, sizeof(engine::Vec3)), recv_vec3_bytes_ = scaled(recv_offset_, sizeof(engine::Vec3));
+  send_vec3_bytes_ = scaled(send_offset_, sizeof(engine::Vec3)),
+  recv_vec3_bytes_ = scaled(recv_offset_, sizeof(engine::Vec3));
   first_ghost_ = p.owned;
   for (std::size_t k = 0; k < recv_offset_.back(); ++k) p.append(get<GrainRecord>(ghosts, k));
 }
 
 void MpiDomain::start_refresh(DemParticles& p) {
   if (comm_.size() == 1) return;
-  // Positions and velocities travel as two messages per neighbour, received straight into the ghosts' s and u
-  // (the ghosts of a rank are contiguous, in the order it sends them): no unpacking. The send side gathers.
+  // Positions and velocities travel as two messages per neighbour, received straight into the
+  // ghosts' s and u (the ghosts of a rank are contiguous, in the order it sends them): no
+  // unpacking. The send side gathers.
   const std::size_t n = send_index_.size();
   send_motion_.resize(2 * n);  // (same size each step: no allocation)
-  for (std::size_t k = 0; k < n; ++k) send_motion_[k] = p.s[send_index_[k]], send_motion_[n + k] = p.u[send_index_[k]];
+  for (std::size_t k = 0; k < n; ++k)
+    send_motion_[k] = p.s[send_index_[k]], send_motion_[n + k] = p.u[send_index_[k]];
   const std::span<const engine::Vec3> out(send_motion_);
   const std::size_t ghosts = recv_offset_.back();
   comm_.start_exchange(std::as_bytes(out.first(n)), send_vec3_bytes_,
-                       std::as_writable_bytes(std::span(p.s).subspan(first_ghost_, ghosts)), recv_vec3_bytes_, refresh_);
+                       std::as_writable_bytes(std::span(p.s).subspan(first_ghost_, ghosts)),
+                       recv_vec3_bytes_, refresh_);
   comm_.start_exchange(std::as_bytes(out.subspan(n)), send_vec3_bytes_,
-                       std::as_writable_bytes(std::span(p.u).subspan(first_ghost_, ghosts)), recv_vec3_bytes_, refresh_);
+                       std::as_writable_bytes(std::span(p.u).subspan(first_ghost_, ghosts)),
+                       recv_vec3_bytes_, refresh_);
 }
 
 void MpiDomain::finish_refresh(DemParticles&) { refresh_.finish(); }
@@ -119,6 +126,8 @@ void MpiDomain::forward_values(std::vector<T>& values, std::size_t width) {
 }
 
 void MpiDomain::forward(std::vector<std::int32_t>& values) { forward_values(values, 1); }
-void MpiDomain::forward(std::vector<double>& values, std::size_t width) { forward_values(values, width); }
+void MpiDomain::forward(std::vector<double>& values, std::size_t width) {
+  forward_values(values, width);
+}
 
 }  // namespace phistar::decomposition

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
-/// The DEM stage's Domain on MPI: grains owned by position (a Partition); migration and the ghost plan move byte
-/// records, the per-step refresh moves positions and velocities.
-/// redistribute() = migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks
-/// whose region is within its radius + reach); a refresh replays the plan with fresh positions and velocities.
-/// Cost per refresh: 48 bytes per ghost in two nonblocking messages (positions, velocities) to and from each rank
-/// that shares ghosts with this one, received straight into the ghosts' arrays (started by start_refresh(), waited
-/// for by finish_refresh(): the caller computes in between); per redistribute: two exchanges (migration, ghosts),
-/// each an MPI_Alltoall of counts and an MPI_Alltoallv, plus a pass over the owned grains.
-/// Counts are in bytes as int: one exchange is limited to 2 GiB (~26 M grains scattered from rank 0).
+/// The DEM stage's Domain on MPI: grains owned by position (a Partition); migration and the ghost
+/// plan move byte records, the per-step refresh moves positions and velocities. redistribute() =
+/// migration (every grain to its owner) + a new ghost plan (for each owned grain, the ranks whose
+/// region is within its radius + reach); a refresh replays the plan with fresh positions and
+/// velocities. Cost per refresh: 48 bytes per ghost in two nonblocking messages (positions,
+/// velocities) to and from each rank that shares ghosts with this one, received straight into the
+/// ghosts' arrays (started by start_refresh(), waited for by finish_refresh(): the caller computes
+/// in between); per redistribute: two exchanges (migration, ghosts), each an MPI_Alltoall of counts
+/// and an MPI_Alltoallv, plus a pass over the owned grains. Counts are in bytes as int: one
+/// exchange is limited to 2 GiB (~26 M grains scattered from rank 0).
 #pragma once
 
 #include <memory>
@@ -23,7 +24,8 @@ class MpiDomain final : public engine::dem::Domain {
  public:
   MpiDomain(Communicator comm, std::shared_ptr<const Partition> partition);
 
-  void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell, double reach) override;
+  void redistribute(engine::dem::DemParticles& p, const engine::dem::PeriodicCell& cell,
+                    double reach) override;
   void start_refresh(engine::dem::DemParticles& p) override;
   void finish_refresh(engine::dem::DemParticles& p) override;
   void progress_refresh() override { refresh_.test(); }
@@ -36,7 +38,9 @@ class MpiDomain final : public engine::dem::Domain {
   bool any(bool value) override { return comm_.any(value); }
   void start_any(bool value) override { any_in_ = value, comm_.start_any(any_in_, any_out_, any_); }
   bool finish_any() override { return any_.finish(), any_out_ != 0; }
-  std::vector<double> allgather(const std::vector<double>& mine) override { return comm_.allgather(mine); }
+  std::vector<double> allgather(const std::vector<double>& mine) override {
+    return comm_.allgather(mine);
+  }
   void broadcast(std::span<double> values) override { comm_.broadcast(values, 0); }
   int rank() const override { return comm_.rank(); }
   int ranks() const override { return comm_.size(); }
@@ -50,10 +54,11 @@ class MpiDomain final : public engine::dem::Domain {
 
   Communicator comm_;
   std::shared_ptr<const Partition> partition_;
-  std::vector<std::uint32_t> send_index_;   ///< owned grains to copy, grouped by destination rank
-  std::vector<std::size_t> send_offset_;    ///< per rank, into send_index_ (size + 1)
-  std::vector<std::size_t> recv_offset_;    ///< per rank, ghosts received (size + 1)
-  std::vector<std::size_t> send_vec3_bytes_, recv_vec3_bytes_;  ///< the two offsets × sizeof(Vec3), for the refresh
+  std::vector<std::uint32_t> send_index_;  ///< owned grains to copy, grouped by destination rank
+  std::vector<std::size_t> send_offset_;   ///< per rank, into send_index_ (size + 1)
+  std::vector<std::size_t> recv_offset_;   ///< per rank, ghosts received (size + 1)
+  std::vector<std::size_t> send_vec3_bytes_,
+      recv_vec3_bytes_;  ///< the two offsets × sizeof(Vec3), for the refresh
   std::size_t first_ghost_ = 0;
   std::vector<engine::Vec3> send_motion_;  ///< the refresh's gathered s then u, kept between steps
   PendingExchange refresh_;

@@ -34,8 +34,8 @@ RankGrid::RankGrid(std::array<int, 3> dims) {
 RankGrid::RankGrid(std::array<std::vector<double>, 3> cuts) : cuts_(std::move(cuts)) {
   for (int k = 0; k < 3; ++k) {
     const auto& c = cuts_[k];
-    if (c.size() < 2 || c.front() != 0.0 || c.back() != 1.0 || !std::is_sorted(c.begin(), c.end()) ||
-        std::adjacent_find(c.begin(), c.end()) != c.end())
+    if (c.size() < 2 || c.front() != 0.0 || c.back() != 1.0 ||
+        !std::is_sorted(c.begin(), c.end()) || std::adjacent_find(c.begin(), c.end()) != c.end())
       throw std::invalid_argument("rank grid: cuts must rise strictly from 0 to 1");
     dims_[k] = static_cast<int>(c.size()) - 1;
   }
@@ -53,7 +53,8 @@ std::array<int, 3> RankGrid::dims_for(int ranks, const Vec3& lengths) {
       auto planes = [](int d) { return d > 1 ? d : 0; };
       const double area = planes(a) / lengths[0] + planes(b) / lengths[1] + planes(c) / lengths[2];
       const bool tie = std::abs(area - best_area) <= 1e-12 * area;
-      if ((area < best_area && !tie) || (tie && std::max({a, b, c}) < std::max({best[0], best[1], best[2]})))
+      if ((area < best_area && !tie) ||
+          (tie && std::max({a, b, c}) < std::max({best[0], best[1], best[2]})))
         best_area = area, best = {a, b, c};
     }
   }
@@ -84,7 +85,8 @@ void RankGrid::ghost_ranks(const Vec3& s, const Vec3& h, int self, std::vector<i
 
 std::string RankGrid::describe() const { return "rank grid " + join(dims_); }
 
-BlockPartition::BlockPartition(std::array<int, 3> blocks, std::vector<int> owner_of_block, int ranks)
+BlockPartition::BlockPartition(std::array<int, 3> blocks, std::vector<int> owner_of_block,
+                               int ranks)
     : blocks_(blocks), owner_(std::move(owner_of_block)), ranks_(ranks) {
   if (owner_.size() != static_cast<std::size_t>(blocks[0]) * blocks[1] * blocks[2])
     throw std::invalid_argument("block partition: one owner per block");
@@ -97,25 +99,33 @@ int BlockPartition::block(int k, double x) const {
 }
 
 int BlockPartition::owner(const Vec3& s) const {
-  return owner_[(static_cast<std::size_t>(block(0, s[0])) * blocks_[1] + block(1, s[1])) * blocks_[2] + block(2, s[2])];
+  return owner_[(static_cast<std::size_t>(block(0, s[0])) * blocks_[1] + block(1, s[1])) *
+                    blocks_[2] +
+                block(2, s[2])];
 }
 
-void BlockPartition::ghost_ranks(const Vec3& s, const Vec3& h, int self, std::vector<int>& out) const {
+void BlockPartition::ghost_ranks(const Vec3& s, const Vec3& h, int self,
+                                 std::vector<int>& out) const {
   out.clear();
   std::array<std::vector<int>, 3> along;
   for (int k = 0; k < 3; ++k) {
     const int nb = blocks_[k];
     for (int i = 0; i < nb; ++i)
-      if (distance_to(s[k], static_cast<double>(i) / nb, static_cast<double>(i + 1) / nb) <= h[k]) along[k].push_back(i);
+      if (distance_to(s[k], static_cast<double>(i) / nb, static_cast<double>(i + 1) / nb) <= h[k])
+        along[k].push_back(i);
   }
   for (int a : along[0])
     for (int b : along[1])
       for (int c : along[2])
-        if (const int r = owner_[(static_cast<std::size_t>(a) * blocks_[1] + b) * blocks_[2] + c]; r != self) out.push_back(r);
+        if (const int r = owner_[(static_cast<std::size_t>(a) * blocks_[1] + b) * blocks_[2] + c];
+            r != self)
+          out.push_back(r);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
-std::string BlockPartition::describe() const { return "METIS partition of " + join(blocks_) + " blocks"; }
+std::string BlockPartition::describe() const {
+  return "METIS partition of " + join(blocks_) + " blocks";
+}
 
 }  // namespace phistar::decomposition

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-/// Species of a sphere assembly: diameter and count per species, sorted by diameter so that species 0 is the
-/// smallest (the length unit d of PROTOCOL.md §3). Masses follow the same material density: m ∝ d³, with the
-/// smallest grain of mass 1. The binary helper turns (N, p, D/d) into (N1, N2) by rounding
-/// N2 = pN / (p + (1 − p)(D/d)³) to the nearest integer, which reproduces every N2 of the paper's Table 1.
+/// Species of a sphere assembly: diameter and count per species, sorted by diameter so that species
+/// 0 is the smallest (the length unit d of PROTOCOL.md §3). Masses follow the same material
+/// density: m ∝ d³, with the smallest grain of mass 1. The binary helper turns (N, p, D/d) into
+/// (N1, N2) by rounding N2 = pN / (p + (1 − p)(D/d)³) to the nearest integer, which reproduces
+/// every N2 of the paper's Table 1.
 #pragma once
 
 #include <cstdint>
@@ -27,8 +28,9 @@ struct Composition {
   static double mass(double diameter) { return diameter * diameter * diameter; }
 };
 
-/// Binary mixture of N grains with size ratio D/d and large-grain solid volume fraction p (0 ≤ p < 1).
-/// p = 0 gives one species. Throws std::invalid_argument when the rounding leaves no small grain.
+/// Binary mixture of N grains with size ratio D/d and large-grain solid volume fraction p (0 ≤ p <
+/// 1). p = 0 gives one species. Throws std::invalid_argument when the rounding leaves no small
+/// grain.
 Composition binary_composition(std::int64_t n, double size_ratio, double large_fraction);
 
 /// Number of large grains of the binary helper (see file note).

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// A hard-sphere configuration in a periodic cubic box: what the seeding stage produces and the DEM stage
-/// consumes. Lengths are in units of the smallest diameter once seeding is done (d = 1), velocities in units of
-/// sqrt(kT/m) of the smallest grain (kT = 1). Positions are wrapped into [0, L).
+/// A hard-sphere configuration in a periodic cubic box: what the seeding stage produces and the DEM
+/// stage consumes. Lengths are in units of the smallest diameter once seeding is done (d = 1),
+/// velocities in units of sqrt(kT/m) of the smallest grain (kT = 1). Positions are wrapped into [0,
+/// L).
 #pragma once
 
 #include <array>
@@ -11,8 +12,10 @@
 namespace phistar::engine {
 
 using Vec3 = std::array<double, 3>;
-// The DEM kernels (contact forces, list staleness) read std::vector<Vec3> as flat arrays of doubles.
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays must be contiguous triples of doubles");
+// The DEM kernels (contact forces, list staleness) read std::vector<Vec3> as flat arrays of
+// doubles.
+static_assert(sizeof(Vec3) == 3 * sizeof(double),
+              "Vec3 arrays must be contiguous triples of doubles");
 
 struct HardSphereState {
   double box = 0.0;  ///< edge L of the cubic periodic cell

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// Random numbers with the same stream on every platform: std::mt19937_64 bits turned into doubles by our own
-/// code (the standard distributions are implementation-defined). Every stream is seeded from the job seed and
-/// a stream tag (e.g. the sample index), so runs are reproducible and samples independent.
+/// Random numbers with the same stream on every platform: std::mt19937_64 bits turned into doubles
+/// by our own code (the standard distributions are implementation-defined). Every stream is seeded
+/// from the job seed and a stream tag (e.g. the sample index), so runs are reproducible and samples
+/// independent.
 #pragma once
 
 #include <cmath>
@@ -13,7 +14,8 @@ namespace phistar::engine {
 
 class Rng {
  public:
-  Rng(std::uint64_t seed, std::uint64_t stream) : gen_(mix(seed) ^ mix(stream + 0x9e3779b97f4a7c15ULL)) {}
+  Rng(std::uint64_t seed, std::uint64_t stream)
+      : gen_(mix(seed) ^ mix(stream + 0x9e3779b97f4a7c15ULL)) {}
 
   /// Uniform in [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }

@@ -17,59 +17,70 @@
 namespace phistar::io {
 
 namespace hdf5 {
-/// A dataset of `total` rows of `cols` values (cols 0: 1-D, total 0 with cols 0: a scalar), of which this process
-/// writes rows [first, first + count) from `data` (count may be 0: it still takes part in the collective calls).
-void write_rows(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, hsize_t total, hsize_t cols,
-                hsize_t first, hsize_t count, const void* data, const Target& t, bool scalar) {
+/// A dataset of `total` rows of `cols` values (cols 0: 1-D, total 0 with cols 0: a scalar), of
+/// which this process writes rows [first, first + count) from `data` (count may be 0: it still
+/// takes part in the collective calls).
+void write_rows(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, hsize_t total,
+                hsize_t cols, hsize_t first, hsize_t count, const void* data, const Target& t,
+                bool scalar) {
   const hsize_t dims[2] = {total, cols};
   const int rank = cols ? 2 : 1;
-  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace");
-  Handle set(H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-             std::string("create dataset ") + name);
+  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, nullptr), H5Sclose,
+               "create dataspace");
+  Handle set(H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, std::string("create dataset ") + name);
   Handle file_space(H5Dget_space(set), H5Sclose, "get dataspace");
   const hsize_t start[2] = {first, 0}, extent[2] = {std::max<hsize_t>(count, 1), cols};
-  Handle mem(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, extent, nullptr), H5Sclose, "create dataspace");
+  Handle mem(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, extent, nullptr), H5Sclose,
+             "create dataspace");
   if (count == 0) {
     check(H5Sselect_none(file_space), "select nothing");
     check(H5Sselect_none(mem), "select nothing");
   } else if (!scalar) {
     const hsize_t block[2] = {count, cols};
-    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, block, nullptr), "select rows");
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, block, nullptr),
+          "select rows");
   }
-  check(H5Dwrite(set, mem_type, mem, file_space, t.dxpl, data), std::string("write dataset ") + name);
+  check(H5Dwrite(set, mem_type, mem, file_space, t.dxpl, data),
+        std::string("write dataset ") + name);
 }
 
 /// A dataset of the shared part: written by the first process, the others take part with nothing.
-void write_dataset(hid_t parent, const char* name, hid_t mem_type, hid_t file_type, const std::vector<hsize_t>& dims,
-                   const void* data, const Target& t) {
-  if (dims.empty()) return write_rows(parent, name, mem_type, file_type, 0, 0, 0, t.first ? 1 : 0, data, t, true);
-  write_rows(parent, name, mem_type, file_type, dims[0], dims.size() > 1 ? dims[1] : 0, 0, t.first ? dims[0] : 0, data, t);
+void write_dataset(hid_t parent, const char* name, hid_t mem_type, hid_t file_type,
+                   const std::vector<hsize_t>& dims, const void* data, const Target& t) {
+  if (dims.empty())
+    return write_rows(parent, name, mem_type, file_type, 0, 0, 0, t.first ? 1 : 0, data, t, true);
+  write_rows(parent, name, mem_type, file_type, dims[0], dims.size() > 1 ? dims[1] : 0, 0,
+             t.first ? dims[0] : 0, data, t);
 }
 
 void write_string_attribute(hid_t obj, const char* name, const std::string& value) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
   check(H5Tset_size(type, value.size() + 1), "size string type");
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-  Handle attr(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, std::string("create attribute ") + name);
+  Handle attr(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              std::string("create attribute ") + name);
   check(H5Awrite(attr, type, value.c_str()), std::string("write attribute ") + name);
 }
 
 void write_int_attribute(hid_t obj, const char* name, const std::vector<int>& values) {
   const hsize_t n = values.size();
-  Handle space(n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose, "create dataspace");
+  Handle space(n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose,
+               "create dataspace");
   Handle attr(H5Acreate2(obj, name, H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
               std::string("create attribute ") + name);
   check(H5Awrite(attr, H5T_NATIVE_INT, values.data()), std::string("write attribute ") + name);
 }
 
-/// A fixed-length UTF-8 string (parallel HDF5 cannot write variable-length data collectively; h5py reads both).
-void write_string_dataset(hid_t parent, const char* name, const std::string& value, const Target& t) {
+/// A fixed-length UTF-8 string (parallel HDF5 cannot write variable-length data collectively; h5py
+/// reads both).
+void write_string_dataset(hid_t parent, const char* name, const std::string& value,
+                          const Target& t) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
   check(H5Tset_size(type, value.size() + 1), "size string type");
   check(H5Tset_cset(type, H5T_CSET_UTF8), "set UTF-8");
   write_rows(parent, name, type, type, 0, 0, 0, t.first ? 1 : 0, value.c_str(), t, true);
 }
-
 
 /// The /h5md group (version 1.1, author, creator) and the attributes of a /particles/<group>/box.
 void write_h5md_header(hid_t file) {
@@ -88,7 +99,8 @@ void write_box_attributes(hid_t box) {
   check(H5Tset_size(type, 9), "size string type");
   const hsize_t three = 3;
   Handle space(H5Screate_simple(1, &three, nullptr), H5Sclose, "create dataspace");
-  Handle attr(H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "create boundary");
+  Handle attr(H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "create boundary");
   const char periodic[3][9] = {"periodic", "periodic", "periodic"};
   check(H5Awrite(attr, type, periodic), "write boundary");
 }
@@ -96,9 +108,9 @@ void write_box_attributes(hid_t box) {
 }  // namespace hdf5
 
 namespace {
-using hdf5::Handle;
 using hdf5::check;
 using hdf5::group;
+using hdf5::Handle;
 using hdf5::Target;
 using hdf5::write_dataset;
 using hdf5::write_rows;
@@ -110,8 +122,10 @@ Handle open_dataset(hid_t file, const std::string& path, const std::string& file
   if (H5Lexists(file, path.c_str(), H5P_DEFAULT) <= 0)
     throw std::runtime_error(file_name + ": not a phistar state file: missing " + path);
   H5O_info_t info;
-  if (H5Oget_info_by_name(file, path.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_DATASET)
-    throw std::runtime_error(file_name + ": " + path + " is not a dataset (a trajectory? this reads seed, final and "
+  if (H5Oget_info_by_name(file, path.c_str(), &info, H5P_DEFAULT) < 0 ||
+      info.type != H5O_TYPE_DATASET)
+    throw std::runtime_error(file_name + ": " + path +
+                             " is not a dataset (a trajectory? this reads seed, final and "
                              "checkpoint files)");
   return Handle(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose, "open " + path);
 }
@@ -126,11 +140,12 @@ hsize_t extent(hid_t set, int rank, const std::string& path, const std::string& 
 }
 
 template <typename T>
-std::vector<T> read_vector(hid_t file, const std::string& path, hid_t mem_type, hsize_t expect, int rank,
-                           const std::string& file_name) {
+std::vector<T> read_vector(hid_t file, const std::string& path, hid_t mem_type, hsize_t expect,
+                           int rank, const std::string& file_name) {
   Handle set = open_dataset(file, path, file_name);
   const hsize_t n = extent(set, rank, path, file_name);
-  if (expect != 0 && n != expect) throw std::runtime_error(file_name + ": " + path + " has the wrong length");
+  if (expect != 0 && n != expect)
+    throw std::runtime_error(file_name + ": " + path + " has the wrong length");
   std::vector<T> v(static_cast<std::size_t>(n) * (rank == 2 ? 3 : 1));
   if (v.empty()) return v;
   check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + path);
@@ -141,7 +156,8 @@ template <typename T>
 T read_scalar(hid_t file, const std::string& path, hid_t mem_type, const std::string& file_name) {
   Handle set = open_dataset(file, path, file_name);
   Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
-  if (H5Sget_simple_extent_type(space) != H5S_SCALAR) throw std::runtime_error(file_name + ": " + path + " is not a scalar");
+  if (H5Sget_simple_extent_type(space) != H5S_SCALAR)
+    throw std::runtime_error(file_name + ": " + path + " is not a scalar");
   T v{};
   check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), "read " + path);
   return v;
@@ -150,7 +166,8 @@ T read_scalar(hid_t file, const std::string& path, hid_t mem_type, const std::st
 std::string read_string_dataset(hid_t file, const std::string& path, const std::string& file_name) {
   Handle set = open_dataset(file, path, file_name);
   Handle type(H5Dget_type(set), H5Tclose, "get type");
-  if (H5Tget_class(type) != H5T_STRING) throw std::runtime_error(file_name + ": " + path + " is not a string");
+  if (H5Tget_class(type) != H5T_STRING)
+    throw std::runtime_error(file_name + ": " + path + " is not a string");
   if (H5Tis_variable_str(type) <= 0) {  // fixed length (phistar ≥ 0.4 writes these)
     std::string s(H5Tget_size(type), '\0');
     check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()), "read " + path);
@@ -170,19 +187,21 @@ std::string read_string_dataset(hid_t file, const std::string& path, const std::
 
 /// Rows [first, first + count) of a 1-D or 2-D (…×cols) dataset.
 template <typename T>
-std::vector<T> read_rows(hid_t file, const std::string& path, hid_t mem_type, hsize_t total, int rank, hsize_t first,
-                         hsize_t count, const std::string& file_name) {
+std::vector<T> read_rows(hid_t file, const std::string& path, hid_t mem_type, hsize_t total,
+                         int rank, hsize_t first, hsize_t count, const std::string& file_name) {
   Handle set = open_dataset(file, path, file_name);
   Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
   hsize_t dims[2] = {0, 0};
-  if (H5Sget_simple_extent_ndims(space) != rank) throw std::runtime_error(file_name + ": " + path + " has the wrong rank");
+  if (H5Sget_simple_extent_ndims(space) != rank)
+    throw std::runtime_error(file_name + ": " + path + " has the wrong rank");
   H5Sget_simple_extent_dims(space, dims, nullptr);
   if (dims[0] != total) throw std::runtime_error(file_name + ": " + path + " has the wrong length");
   const hsize_t cols = rank == 2 ? dims[1] : 1;
   std::vector<T> v(static_cast<std::size_t>(count * cols));
   if (count == 0) return v;
   const hsize_t start[2] = {first, 0}, block[2] = {count, cols};
-  check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, block, nullptr), "select rows of " + path);
+  check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, block, nullptr),
+        "select rows of " + path);
   Handle mem(H5Screate_simple(rank, block, nullptr), H5Sclose, "create dataspace");
   check(H5Dread(set, mem_type, mem, space, H5P_DEFAULT, v.data()), "read " + path);
   return v;
@@ -222,15 +241,20 @@ void check_writable(const std::string& path, std::uint64_t bytes) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(fs::path(path)).parent_path();
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw std::runtime_error(path + ": output directory " + dir.string() + " does not exist");
-  if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error(path + ": output directory " + dir.string() + " is not writable");
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error(path + ": output directory " + dir.string() + " does not exist");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw std::runtime_error(path + ": output directory " + dir.string() + " is not writable");
   if (bytes == 0) return;
   const fs::space_info space = fs::space(dir, ec);
-  if (ec) throw std::runtime_error(path + ": cannot tell the free space of " + dir.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error(path + ": cannot tell the free space of " + dir.string() + ": " +
+                             ec.message());
   if (space.available < bytes) {
     char msg[160];
-    std::snprintf(msg, sizeof msg, ": output directory %s has %.1f MB free, %.1f MB are needed", dir.c_str(),
-                  static_cast<double>(space.available) / 1e6, static_cast<double>(bytes) / 1e6);
+    std::snprintf(msg, sizeof msg, ": output directory %s has %.1f MB free, %.1f MB are needed",
+                  dir.c_str(), static_cast<double>(space.available) / 1e6,
+                  static_cast<double>(bytes) / 1e6);
     throw std::runtime_error(path + msg);
   }
 }
@@ -249,16 +273,18 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
   t.total_contacts = parallel ? slice->total_contacts : t.contacts;
   t.first_contact = parallel ? slice->first_contact : 0;
   t.first = parallel ? slice->first : true;
-  // Every check before the first collective call: a throw after it would leave the other writers waiting.
-  if (f.contact_force.size() != t.contacts) throw std::runtime_error(path + ": one normal force per contact pair");
+  // Every check before the first collective call: a throw after it would leave the other writers
+  // waiting.
+  if (f.contact_force.size() != t.contacts)
+    throw std::runtime_error(path + ": one normal force per contact pair");
   for (const auto& [name, values] : f.grain_values)
     if (values.size() != t.rows)
-      throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " values for " +
-                               std::to_string(t.rows) + " grains");
+      throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) +
+                               " values for " + std::to_string(t.rows) + " grains");
   for (const auto& [name, values] : f.grain_vectors)
     if (values.size() != t.rows)
-      throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) + " vectors for " +
-                               std::to_string(t.rows) + " grains");
+      throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) +
+                               " vectors for " + std::to_string(t.rows) + " grains");
   bool written = false;
   try {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
@@ -268,17 +294,20 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
       check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE), "use collective transfers");
     }
     t.dxpl = dxpl;
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose, "create " + tmp);
+    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
+                "create " + tmp);
     hdf5::write_h5md_header(file);
     {
       Handle particles = group(file, "particles");
       Handle all = group(particles, "all");
       Handle box = group(all, "box");
       hdf5::write_box_attributes(box);
-      const double edges[3] = {f.edges[0] > 0.0 ? f.edges[0] : s.box, f.edges[1] > 0.0 ? f.edges[1] : s.box,
+      const double edges[3] = {f.edges[0] > 0.0 ? f.edges[0] : s.box,
+                               f.edges[1] > 0.0 ? f.edges[1] : s.box,
                                f.edges[2] > 0.0 ? f.edges[2] : s.box};
       write_dataset(box, "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {3}, edges, t);
-      auto rows = [&](const char* name, hid_t mem, hid_t file_type, hsize_t cols, const void* data) {
+      auto rows = [&](const char* name, hid_t mem, hid_t file_type, hsize_t cols,
+                      const void* data) {
         write_rows(all, name, mem, file_type, t.total_rows, cols, t.first_row, t.rows, data, t);
       };
       const auto pos = flatten(s.position), vel = flatten(s.velocity);
@@ -287,7 +316,8 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
       rows("diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, s.diameter.data());
       rows("species", H5T_NATIVE_INT32, H5T_STD_I32LE, 0, s.species.data());
       rows("id", H5T_NATIVE_INT64, H5T_STD_I64LE, 0, s.id.data());
-      for (const auto& [name, values] : f.grain_values) rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, values.data());
+      for (const auto& [name, values] : f.grain_values)
+        rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 0, values.data());
       for (const auto& [name, values] : f.grain_vectors) {
         const auto flat = flatten(values);
         rows(name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 3, flat.data());
@@ -295,17 +325,18 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     }
     if (t.total_contacts > 0) {
       Handle contacts = group(file, "contacts");
-      write_rows(contacts, "pairs", H5T_NATIVE_INT64, H5T_STD_I64LE, t.total_contacts, 2, t.first_contact, t.contacts,
-                 f.contact_pairs.data(), t);
-      write_rows(contacts, "normal_force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, t.total_contacts, 0, t.first_contact,
-                 t.contacts, f.contact_force.data(), t);
+      write_rows(contacts, "pairs", H5T_NATIVE_INT64, H5T_STD_I64LE, t.total_contacts, 2,
+                 t.first_contact, t.contacts, f.contact_pairs.data(), t);
+      write_rows(contacts, "normal_force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, t.total_contacts, 0,
+                 t.first_contact, t.contacts, f.contact_force.data(), t);
     }
     {
       Handle obs = group(file, "observables");
       for (const auto& [name, value] : f.observables)
         write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, &value, t);
       for (const auto& [name, values] : f.observable_arrays)
-        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()}, values.data(), t);
+        write_dataset(obs, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()},
+                      values.data(), t);
     }
     {
       Handle par = group(file, "parameters");
@@ -317,9 +348,11 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     if (!f.checkpoint_values.empty() || !f.checkpoint_integers.empty()) {
       Handle cp = group(file, "checkpoint");
       for (const auto& [name, values] : f.checkpoint_values)
-        write_dataset(cp, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()}, values.data(), t);
+        write_dataset(cp, name.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {values.size()},
+                      values.data(), t);
       for (const auto& [name, values] : f.checkpoint_integers)
-        write_dataset(cp, name.c_str(), H5T_NATIVE_INT64, H5T_STD_I64LE, {values.size()}, values.data(), t);
+        write_dataset(cp, name.c_str(), H5T_NATIVE_INT64, H5T_STD_I64LE, {values.size()},
+                      values.data(), t);
     }
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + tmp);
     written = true;
@@ -327,18 +360,21 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     if (t.first) std::remove(tmp.c_str());
     throw;
   }
-  // Every writer has closed the file: the first renames it into place, and no one returns before it is there.
+  // Every writer has closed the file: the first renames it into place, and no one returns before it
+  // is there.
   int renamed = 1;
   if (written && t.first && std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     renamed = 0;
   }
   if (parallel) MPI_Bcast(&renamed, 1, MPI_INT, 0, comm);
-  if (!renamed) throw std::runtime_error(path + ": cannot rename the finished temporary file into place");
+  if (!renamed)
+    throw std::runtime_error(path + ": cannot rename the finished temporary file into place");
 }
 
 namespace {
-/// Opens a state file for reading, HDF5's own error printing silenced for the lifetime of the object.
+/// Opens a state file for reading, HDF5's own error printing silenced for the lifetime of the
+/// object.
 class Reader {
  public:
   explicit Reader(const std::string& path) : path_(path) {
@@ -375,46 +411,61 @@ StateFile read_state(const std::string& path, hsize_t first, hsize_t count, bool
   Reader file(path);
   StateFile f;
   auto& s = f.state;
-  const auto edges = read_vector<double>(file, "/particles/all/box/edges", H5T_NATIVE_DOUBLE, 3, 1, path);
+  const auto edges =
+      read_vector<double>(file, "/particles/all/box/edges", H5T_NATIVE_DOUBLE, 3, 1, path);
   f.edges = {edges[0], edges[1], edges[2]};
   s.box = edges[0];  // a DEM state's cell is orthorhombic: f.edges has the three lengths
   const hsize_t n = grain_rows(file, path);
   if (all_rows) first = 0, count = n;
-  if (first + count > n) throw std::runtime_error(path + ": has " + std::to_string(n) + " grains, fewer than asked for");
+  if (first + count > n)
+    throw std::runtime_error(path + ": has " + std::to_string(n) + " grains, fewer than asked for");
   const std::string at = "/particles/all/";
-  s.diameter = read_rows<double>(file, at + "diameter", H5T_NATIVE_DOUBLE, n, 1, first, count, path);
-  s.position = unflatten(read_rows<double>(file, at + "position", H5T_NATIVE_DOUBLE, n, 2, first, count, path));
-  s.velocity = unflatten(read_rows<double>(file, at + "velocity", H5T_NATIVE_DOUBLE, n, 2, first, count, path));
-  s.species = read_rows<std::int32_t>(file, at + "species", H5T_NATIVE_INT32, n, 1, first, count, path);
+  s.diameter =
+      read_rows<double>(file, at + "diameter", H5T_NATIVE_DOUBLE, n, 1, first, count, path);
+  s.position = unflatten(
+      read_rows<double>(file, at + "position", H5T_NATIVE_DOUBLE, n, 2, first, count, path));
+  s.velocity = unflatten(
+      read_rows<double>(file, at + "velocity", H5T_NATIVE_DOUBLE, n, 2, first, count, path));
+  s.species =
+      read_rows<std::int32_t>(file, at + "species", H5T_NATIVE_INT32, n, 1, first, count, path);
   s.id = read_rows<std::int64_t>(file, at + "id", H5T_NATIVE_INT64, n, 1, first, count, path);
   if (!all_rows) {  // every extra per-grain dataset
     for (const auto& name : members(file, "/particles/all")) {
-      if (name == "box" || name == "diameter" || name == "position" || name == "velocity" || name == "species" || name == "id")
+      if (name == "box" || name == "diameter" || name == "position" || name == "velocity" ||
+          name == "species" || name == "id")
         continue;
       Handle set = open_dataset(file, at + name, path);
       Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
       if (H5Sget_simple_extent_ndims(space) == 2)
-        f.grain_vectors[name] = unflatten(read_rows<double>(file, at + name, H5T_NATIVE_DOUBLE, n, 2, first, count, path));
-      else f.grain_values[name] = read_rows<double>(file, at + name, H5T_NATIVE_DOUBLE, n, 1, first, count, path);
+        f.grain_vectors[name] = unflatten(
+            read_rows<double>(file, at + name, H5T_NATIVE_DOUBLE, n, 2, first, count, path));
+      else
+        f.grain_values[name] =
+            read_rows<double>(file, at + name, H5T_NATIVE_DOUBLE, n, 1, first, count, path);
     }
   }
   f.job_text = read_string_dataset(file, "/parameters/job", path);
   f.ranks = read_scalar<int>(file, "/parameters/ranks", H5T_NATIVE_INT, path);
-  if (H5Lexists(file, "/observables", H5P_DEFAULT) <= 0) throw std::runtime_error(path + ": not a phistar state file: missing /observables");
+  if (H5Lexists(file, "/observables", H5P_DEFAULT) <= 0)
+    throw std::runtime_error(path + ": not a phistar state file: missing /observables");
   for (const auto& name : members(file, "/observables")) {
     const std::string obs = "/observables/" + name;
     Handle set = open_dataset(file, obs, path);
     Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
-    if (H5Sget_simple_extent_type(space) == H5S_SCALAR) f.observables[name] = read_scalar<double>(file, obs, H5T_NATIVE_DOUBLE, path);
-    else f.observable_arrays[name] = read_vector<double>(file, obs, H5T_NATIVE_DOUBLE, 0, 1, path);
+    if (H5Sget_simple_extent_type(space) == H5S_SCALAR)
+      f.observables[name] = read_scalar<double>(file, obs, H5T_NATIVE_DOUBLE, path);
+    else
+      f.observable_arrays[name] = read_vector<double>(file, obs, H5T_NATIVE_DOUBLE, 0, 1, path);
   }
   for (const auto& name : members(file, "/checkpoint")) {
     const std::string cp = "/checkpoint/" + name;
     Handle set = open_dataset(file, cp, path);
     Handle type(H5Dget_type(set), H5Tclose, "get type");
     if (H5Tget_class(type) == H5T_INTEGER)
-      f.checkpoint_integers[name] = read_vector<std::int64_t>(file, cp, H5T_NATIVE_INT64, 0, 1, path);
-    else f.checkpoint_values[name] = read_vector<double>(file, cp, H5T_NATIVE_DOUBLE, 0, 1, path);
+      f.checkpoint_integers[name] =
+          read_vector<std::int64_t>(file, cp, H5T_NATIVE_INT64, 0, 1, path);
+    else
+      f.checkpoint_values[name] = read_vector<double>(file, cp, H5T_NATIVE_DOUBLE, 0, 1, path);
   }
   return f;
 }

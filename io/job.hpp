@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 /// Job files (TOML): parsing, strict validation and the resolved job.
 /// Every key is checked for type and range, unknown keys and tables are rejected, and inconsistent
-/// combinations are reported against the line of the key that breaks them — always as one JobError line.
-/// Defaults live only in the structs below; the resolved job (all defaults filled) is rendered back to TOML
-/// and stored in every output, so every output names exactly what produced it.
+/// combinations are reported against the line of the key that breaks them — always as one JobError
+/// line. Defaults live only in the structs below; the resolved job (all defaults filled) is
+/// rendered back to TOML and stored in every output, so every output names exactly what produced
+/// it.
 #pragma once
 
 #include <cstdint>
@@ -19,10 +20,11 @@
 namespace phistar::io {
 
 struct SystemSection {
-  std::int64_t n = 0;           ///< total grains (binary helper); required unless species are listed
-  double size_ratio = 3.0;      ///< D/d
+  std::int64_t n = 0;       ///< total grains (binary helper); required unless species are listed
+  double size_ratio = 3.0;  ///< D/d
   double large_fraction = 0.0;  ///< p, solid volume fraction of the large grains
-  engine::Composition composition;  ///< resolved species (from the helper or from [[system.species]])
+  engine::Composition
+      composition;  ///< resolved species (from the helper or from [[system.species]])
   bool explicit_species = false;
 };
 
@@ -35,10 +37,11 @@ struct PlacementSection {
 
 struct AgitationSection {
   engine::AgitationMode mode = engine::SeedSpec{}.mode;
-  double phi = 0.0;                    ///< grow: Φ1 (required)
-  double growth_rate = 0.0;            ///< grow: γ (0 = chosen from collisions_per_grain)
-  double collisions_per_grain = 0.0;   ///< mix: length; grow: target when growth_rate is not given
-  double growth_constant = engine::SeedSpec{}.first_guess_c;  ///< grow with a target: first γ = this / target
+  double phi = 0.0;                   ///< grow: Φ1 (required)
+  double growth_rate = 0.0;           ///< grow: γ (0 = chosen from collisions_per_grain)
+  double collisions_per_grain = 0.0;  ///< mix: length; grow: target when growth_rate is not given
+  double growth_constant =
+      engine::SeedSpec{}.first_guess_c;  ///< grow with a target: first γ = this / target
   double target_tolerance = engine::SeedSpec{}.target_tolerance;
   std::int64_t max_iterations = engine::SeedSpec{}.max_iterations;
   double skin = engine::EdmdOptions{}.skin;
@@ -47,18 +50,21 @@ struct AgitationSection {
   double max_reduced_pressure = engine::EdmdOptions{}.max_reduced_pressure;
 };
 
-/// [dem]: the compaction stage. Stiffness is the level κ of PROTOCOL.md §3 for both laws (Hertz: Ẽ = κ^{3/2} P).
+/// [dem]: the compaction stage. Stiffness is the level κ of PROTOCOL.md §3 for both laws (Hertz: Ẽ
+/// = κ^{3/2} P).
 struct DemSection {
   engine::dem::DemOptions options;  ///< defaults from the engine
   double stiffness_level = 1e4;     ///< κ
-  double max_time = 2000.0;         ///< τ cap: a run that reaches it is reported as not equilibrated
+  double max_time = 2000.0;  ///< τ cap: a run that reaches it is reported as not equilibrated
   double progress_interval = 10.0;  ///< τ between progress lines
-  /// How `phistar run` splits the cell over MPI ranks: "grid" (a 3D rank grid of equal slabs, least cut area) or
-  /// "metis" (METIS k-way partition of a block grid weighted by the seeded grains). Results do not depend on it.
+  /// How `phistar run` splits the cell over MPI ranks: "grid" (a 3D rank grid of equal slabs, least
+  /// cut area) or "metis" (METIS k-way partition of a block grid weighted by the seeded grains).
+  /// Results do not depend on it.
   std::string partition = "grid";
 };
 
-/// [series]: how many independent samples `phistar run` makes of the job (sample k uses random stream k).
+/// [series]: how many independent samples `phistar run` makes of the job (sample k uses random
+/// stream k).
 struct SeriesSection {
   std::int64_t samples = 1;  ///< M
 };
@@ -68,11 +74,13 @@ struct SweepValue {
   std::string key, value;
 };
 
-/// [output]: checkpoints of the DEM stage (taken at the first progress line after one is due; 0 turns a trigger off).
+/// [output]: checkpoints of the DEM stage (taken at the first progress line after one is due; 0
+/// turns a trigger off).
 struct OutputSection {
-  double checkpoint_minutes = 10.0;    ///< wall-clock minutes between checkpoints
-  std::int64_t checkpoint_steps = 0;   ///< DEM steps between checkpoints
-  std::int64_t trajectory_steps = 0;   ///< DEM steps between frames of sample-KKKK/trajectory.h5 (0: no trajectory)
+  double checkpoint_minutes = 10.0;   ///< wall-clock minutes between checkpoints
+  std::int64_t checkpoint_steps = 0;  ///< DEM steps between checkpoints
+  std::int64_t trajectory_steps =
+      0;  ///< DEM steps between frames of sample-KKKK/trajectory.h5 (0: no trajectory)
 };
 
 struct Job {
@@ -88,9 +96,9 @@ struct Job {
   SeriesSection series;
   OutputSection output;
   std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing
-  /// A point of a sweep: the swept keys and their values here, and the series' folder name ("n=352_large_fraction=0.5",
-  /// a key's last part unless two swept keys share it). Empty for a plain job. The resolved TOML holds the values, not
-  /// the sweep.
+  /// A point of a sweep: the swept keys and their values here, and the series' folder name
+  /// ("n=352_large_fraction=0.5", a key's last part unless two swept keys share it). Empty for a
+  /// plain job. The resolved TOML holds the values, not the sweep.
   std::vector<SweepValue> sweep;
   std::string sweep_label;
 
@@ -104,15 +112,16 @@ struct Job {
   std::string to_toml() const;
 };
 
-/// Parses and validates a job file of one series (a sweep is an error: use load_jobs). Throws JobError.
+/// Parses and validates a job file of one series (a sweep is an error: use load_jobs). Throws
+/// JobError.
 Job load_job(const std::string& path);
 /// Parses and validates job text; `name` is the file name used in messages. Throws JobError.
 Job parse_job(const std::string& text, const std::string& name);
 
-/// A job file with a [sweep] table — dotted job keys with lists of values, e.g. `"system.n" = [352, 704, 1372]` —
-/// expands into one job per combination (Cartesian product, the first key varying slowest), each validated in full
-/// (an invalid value is reported at its line in the sweep); each job's name gets ":" + its label. A file without
-/// [sweep] gives its one job.
+/// A job file with a [sweep] table — dotted job keys with lists of values, e.g. `"system.n" = [352,
+/// 704, 1372]` — expands into one job per combination (Cartesian product, the first key varying
+/// slowest), each validated in full (an invalid value is reported at its line in the sweep); each
+/// job's name gets ":" + its label. A file without [sweep] gives its one job.
 std::vector<Job> load_jobs(const std::string& path);
 std::vector<Job> parse_jobs(const std::string& text, const std::string& name);
 

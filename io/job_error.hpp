@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-/// The one error a user sees for a bad job file: file, line, key, value and what is allowed, on one line.
-/// Everything that rejects input throws this; the application prints what() and exits with status 2.
+/// The one error a user sees for a bad job file: file, line, key, value and what is allowed, on one
+/// line. Everything that rejects input throws this; the application prints what() and exits with
+/// status 2.
 #pragma once
 
 #include <charconv>
@@ -23,8 +24,8 @@ class JobError : public std::runtime_error {
       : std::runtime_error(format(file, line, key, value, allowed)) {}
 
  private:
-  static std::string format(const std::string& file, long line, const std::string& key, const std::string& value,
-                            const std::string& allowed) {
+  static std::string format(const std::string& file, long line, const std::string& key,
+                            const std::string& value, const std::string& allowed) {
     std::string s = file + ":" + std::to_string(line) + ": ";
     if (!key.empty()) s += "key '" + key + "'";
     if (!value.empty()) s += " = " + value;

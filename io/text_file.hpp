@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-/// Text outputs (result.json, series.csv, sweep.csv, exports, XDMF) written atomically: to PATH.tmp, flushed, then
-/// renamed over PATH, so a reader sees the old file or the whole new one.
+/// Text outputs (result.json, series.csv, sweep.csv, exports, XDMF) written atomically: to
+/// PATH.tmp, flushed, then renamed over PATH, so a reader sees the old file or the whole new one.
 #pragma once
 
 #include <string>

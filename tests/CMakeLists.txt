@@ -43,6 +43,16 @@ add_test(NAME cli_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkp
 set_tests_properties(cli_checkpoint PROPERTIES LABELS "integration;mpi" TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# The committed .clang-format applied to every C++ source (Debian's clang-format 14; .ci/install-deps installs it).
+find_program(PHISTAR_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(PHISTAR_CLANG_FORMAT)
+  add_test(NAME style_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.sh ${PHISTAR_CLANG_FORMAT}
+           ${PROJECT_SOURCE_DIR})
+  set_tests_properties(style_format PROPERTIES LABELS "style" TIMEOUT 120)
+else()
+  message(WARNING "clang-format not found: the formatting check is skipped (run .ci/install-deps)")
+endif()
+
 # Python tools (jobs/*.py) run on Debian's /usr/bin/python3 with python3-numpy/scipy/matplotlib
 # and python3-h5py (.ci/install-deps installs them); a pyenv python3 earlier on PATH has no numpy.
 find_program(PHISTAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -25,7 +25,8 @@ void y6(const Vec3& n, double* out) {
   }
 }
 
-/// Σ_{m=−6..6} a_m b_m* for vectors stored for m ≥ 0 (Y_{6,−m} = (−1)^m Y_{6m}*, so the m < 0 terms mirror m > 0).
+/// Σ_{m=−6..6} a_m b_m* for vectors stored for m ≥ 0 (Y_{6,−m} = (−1)^m Y_{6m}*, so the m < 0 terms
+/// mirror m > 0).
 double dot(const double* a, const double* b) {
   double s = a[0] * b[0] + a[1] * b[1];
   for (int m = 1; m <= 6; ++m) s += 2.0 * (a[2 * m] * b[2 * m] + a[2 * m + 1] * b[2 * m + 1]);
@@ -33,9 +34,11 @@ double dot(const double* a, const double* b) {
 }
 }  // namespace
 
-BondOrder bond_order(const DemParticles& p, const PeriodicCell& cell, const NeighbourList& list, Domain& domain) {
+BondOrder bond_order(const DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
+                     Domain& domain) {
   if (list.skin() < BondOrder::kBondMargin)
-    throw std::invalid_argument("bond order: the neighbour skin must be at least 0.2 d (the bond margin)");
+    throw std::invalid_argument(
+        "bond order: the neighbour skin must be at least 0.2 d (the bond margin)");
   BondOrder out;
   const std::size_t n = p.owned;
   std::vector<double> q(p.size() * kW, 0.0);  // normalised q̂6(i), ghosts filled by forward()
@@ -74,7 +77,8 @@ BondOrder bond_order(const DemParticles& p, const PeriodicCell& cell, const Neig
   std::int64_t crystal = 0;
   for (std::size_t i = 0; i < n; ++i) {
     int connections = 0;
-    for (std::uint32_t j : bonded[i]) connections += dot(&q[i * kW], &q[j * kW]) > BondOrder::kConnection;
+    for (std::uint32_t j : bonded[i])
+      connections += dot(&q[i * kW], &q[j * kW]) > BondOrder::kConnection;
     crystal += connections >= BondOrder::kConnections;
   }
   out.crystal_like = domain.sum(crystal);

@@ -3,8 +3,8 @@
 
 namespace phistar::engine::dem {
 
-ContactNetwork find_contact_network(const DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
-                                    Domain& domain) {
+ContactNetwork find_contact_network(const DemParticles& p, const PeriodicCell& cell,
+                                    const NeighbourList& list, Domain& domain) {
   ContactNetwork net;
   const std::size_t n = p.owned;
   net.offset.assign(n + 1, 0);
@@ -23,7 +23,8 @@ ContactNetwork find_contact_network(const DemParticles& p, const PeriodicCell& c
     for (std::size_t i = 0; i < n; ++i) {
       if (net.rattler[i]) continue;
       int degree = 0;
-      for (std::size_t k = net.begin(i); k < net.end(i); ++k) degree += !net.rattler[net.partner[k]];
+      for (std::size_t k = net.begin(i); k < net.end(i); ++k)
+        degree += !net.rattler[net.partner[k]];
       if (degree < 4) net.rattler[i] = 1, local = true;
     }
     domain.forward(net.rattler);

@@ -8,11 +8,13 @@ namespace phistar::engine::dem {
 
 void DemParticles::append(const GrainRecord& g) {
   s.push_back(g.s), u.push_back(g.u), force.push_back(g.force);
-  radius.push_back(g.radius), mass.push_back(g.mass), gid.push_back(g.gid), species.push_back(g.species);
+  radius.push_back(g.radius), mass.push_back(g.mass), gid.push_back(g.gid),
+      species.push_back(g.species);
 }
 
 void DemParticles::resize(std::size_t n) {
-  s.resize(n), u.resize(n), force.resize(n), radius.resize(n), mass.resize(n), gid.resize(n), species.resize(n);
+  s.resize(n), u.resize(n), force.resize(n), radius.resize(n), mass.resize(n), gid.resize(n),
+      species.resize(n);
 }
 
 std::string non_finite_report(const DemParticles& p, std::size_t limit) {
@@ -20,14 +22,18 @@ std::string non_finite_report(const DemParticles& p, std::size_t limit) {
   std::size_t found = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     bool finite = true;
-    for (int a = 0; a < 3; ++a) finite = finite && std::isfinite(p.s[i][a]) && std::isfinite(p.u[i][a]) && std::isfinite(p.force[i][a]);
+    for (int a = 0; a < 3; ++a)
+      finite = finite && std::isfinite(p.s[i][a]) && std::isfinite(p.u[i][a]) &&
+               std::isfinite(p.force[i][a]);
     if (finite) continue;
     if (++found > limit) continue;
     char line[400];
     std::snprintf(line, sizeof line,
-                  "gid %lld species %d radius %.17g  s (%.17g %.17g %.17g)  u (%.17g %.17g %.17g)  force (%.17g %.17g %.17g)\n",
-                  static_cast<long long>(p.gid[i]), p.species[i], p.radius[i], p.s[i][0], p.s[i][1], p.s[i][2], p.u[i][0],
-                  p.u[i][1], p.u[i][2], p.force[i][0], p.force[i][1], p.force[i][2]);
+                  "gid %lld species %d radius %.17g  s (%.17g %.17g %.17g)  u (%.17g %.17g %.17g)  "
+                  "force (%.17g %.17g %.17g)\n",
+                  static_cast<long long>(p.gid[i]), p.species[i], p.radius[i], p.s[i][0], p.s[i][1],
+                  p.s[i][2], p.u[i][0], p.u[i][1], p.u[i][2], p.force[i][0], p.force[i][1],
+                  p.force[i][2]);
     out += line;
   }
   if (found > limit) out += "… and " + std::to_string(found - limit) + " more\n";

@@ -14,23 +14,30 @@ namespace phistar::engine::dem {
 
 double deviatoric_relaxation_time(const DemOptions& options) {
   if (options.deviatoric_relaxation_time > 0.0) return options.deviatoric_relaxation_time;
-  // A continuation's stiffer stages hold C τ_s (the stress error per unit strain rate of the shape) at the first
-  // stage's value; the first stage (and a run without continuation) is the single-τ_c controller, bit for bit.
+  // A continuation's stiffer stages hold C τ_s (the stress error per unit strain rate of the shape)
+  // at the first stage's value; the first stage (and a run without continuation) is the single-τ_c
+  // controller, bit for bit.
   const double first = options.continuation_start, level = options.law.level();
-  return first > 0.0 && level > first * (1.0 + 1e-9) ? options.relaxation_time * (first / level) : options.relaxation_time;
+  return first > 0.0 && level > first * (1.0 + 1e-9) ? options.relaxation_time * (first / level)
+                                                     : options.relaxation_time;
 }
 
 double time_step(const DemOptions& options, double m_min, double r_min) {
-  // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ, κ = Ẽ^{2/3}.
+  // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ,
+  // κ = Ẽ^{2/3}.
   const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
   double k = options.law.stiffness;
   if (options.law.model == ContactModel::hertz)
-    k = options.law.tangent_stiffness(2.0 * r_min / std::pow(options.law.stiffness, 2.0 / 3.0), r_eff);
+    k = options.law.tangent_stiffness(2.0 * r_min / std::pow(options.law.stiffness, 2.0 / 3.0),
+                                      r_eff);
   return options.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
-    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin, options.active_skin) {
+    : own_domain_(std::make_unique<SerialDomain>()),
+      domain_(own_domain_.get()),
+      options_(options),
+      list_(options.skin, options.active_skin) {
   start(seed, nullptr);
 }
 
@@ -39,13 +46,17 @@ DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& do
   start(seed, nullptr);
 }
 
-DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain, const Vec3& lengths)
+DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain,
+                     const Vec3& lengths)
     : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
   start(seed, &lengths);
 }
 
 DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options)
-    : own_domain_(std::make_unique<SerialDomain>()), domain_(own_domain_.get()), options_(options), list_(options.skin, options.active_skin) {
+    : own_domain_(std::make_unique<SerialDomain>()),
+      domain_(own_domain_.get()),
+      options_(options),
+      list_(options.skin, options.active_skin) {
   restore(snapshot);
 }
 
@@ -96,7 +107,8 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
   if (first > 0.0 && !(options_.continuation_factor > 1.0))
     throw std::invalid_argument("DEM stage: the stiffness continuation needs a factor above 1");
   if (first > final_level_ * (1.0 + 1e-9))  // the margin: a Hertz level is Ẽ^{2/3}, rounded
-    throw std::invalid_argument("DEM stage: the stiffness continuation starts above the contact law's stiffness level");
+    throw std::invalid_argument(
+        "DEM stage: the stiffness continuation starts above the contact law's stiffness level");
   stages_ = {{first > 0.0 ? std::min(first, final_level_) : final_level_, 0.0, 0}};
   options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
   set_up();
@@ -110,7 +122,8 @@ void DemSystem::set_up() {
   double r_min = INFINITY, r_max = 0.0, m_min = INFINITY;
   FixedPoint sums[2] = {0, 0};  // solid volume, Σ d
   for (std::size_t i = 0; i < p_.owned; ++i) {
-    r_min = std::min(r_min, p_.radius[i]), r_max = std::max(r_max, p_.radius[i]), m_min = std::min(m_min, p_.mass[i]);
+    r_min = std::min(r_min, p_.radius[i]), r_max = std::max(r_max, p_.radius[i]),
+    m_min = std::min(m_min, p_.mass[i]);
     sums[0] += to_fixed(4.0 / 3.0 * std::numbers::pi * std::pow(p_.radius[i], 3));
     sums[1] += to_fixed(2.0 * p_.radius[i]);
   }
@@ -122,9 +135,10 @@ void DemSystem::set_up() {
   mean_diameter_ = from_fixed(sums[1]) / static_cast<double>(grains_);
   max_radius_ = r_max;
   m_min_ = m_min, r_min_ = r_min;
-  // The longest neighbour cutoff (the cell-size check), and the ghosts' reach beyond a grain's radius, padded so
-  // that r_i + reach_ ≥ (r_i + r_max + skin)(1 + 1e−12): the ghost test (reduced coordinates) and the list test
-  // (real distances), which round differently, can never disagree on a pair at the cutoff.
+  // The longest neighbour cutoff (the cell-size check), and the ghosts' reach beyond a grain's
+  // radius, padded so that r_i + reach_ ≥ (r_i + r_max + skin)(1 + 1e−12): the ghost test (reduced
+  // coordinates) and the list test (real distances), which round differently, can never disagree on
+  // a pair at the cutoff.
   halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
   reach_ = (r_max + options_.skin) * (1.0 + 2e-12);
   dt_ = dem::time_step(options_, m_min, r_min);  // the free function (time_step() is the accessor)
@@ -134,24 +148,26 @@ void DemSystem::set_up() {
 double DemSystem::packing_fraction() const { return solid_volume_ / cell_.volume(); }
 
 void DemSystem::redistribute() {
-  // Ghosts are copies, not periodic images (domain.hpp): each pair needs a unique minimum image. The same test
-  // on every rank (global halo, same cell), so all ranks stop together.
+  // Ghosts are copies, not periodic images (domain.hpp): each pair needs a unique minimum image.
+  // The same test on every rank (global halo, same cell), so all ranks stop together.
   for (double L : cell_.length)
     if (2.0 * halo_ >= L)
-      throw std::invalid_argument("DEM stage: cell length " + std::to_string(L) + " is below twice the neighbour cutoff " +
-                                  std::to_string(halo_) + " (2 d_max + skin): use more grains");
+      throw std::invalid_argument("DEM stage: cell length " + std::to_string(L) +
+                                  " is below twice the neighbour cutoff " + std::to_string(halo_) +
+                                  " (2 d_max + skin): use more grains");
   sort_spatially(p_);
   domain_->redistribute(p_, cell_, reach_);
   list_.build(p_, cell_, max_radius_);
 }
 
 void DemSystem::compute_forces(ContactForces* started) {
-  // The per-pair columns' quanta follow the last step's totals (the same on every rank, restored by a snapshot);
-  // a term beyond its range — its pair or grain counted by the rank that owns it, so the count is the same on any
-  // decomposition — makes every rank recompute the step coarser.
+  // The per-pair columns' quanta follow the last step's totals (the same on every rank, restored by
+  // a snapshot); a term beyond its range — its pair or grain counted by the rank that owns it, so
+  // the count is the same on any decomposition — makes every rank recompute the step coarser.
   SumScales scales = SumScales::from(sums_);
   for (;;) {
-    GrainSums sums = started ? started->finish() : compute_contact_forces(p_, cell_, list_, options_.law, scales);
+    GrainSums sums = started ? started->finish()
+                             : compute_contact_forces(p_, cell_, list_, options_.law, scales);
     started = nullptr;
     std::array<FixedPoint, GrainSums::kSize + 1> reduced;
     std::copy(sums.v.begin(), sums.v.end(), reduced.begin());
@@ -163,18 +179,22 @@ void DemSystem::compute_forces(ContactForces* started) {
       sums_ = sums;
       break;
     }
-    if (!scales.coarsen()) fixed_point_overflow(INFINITY);  // a term beyond 2⁶² in the coarsest quantum
+    if (!scales.coarsen())
+      fixed_point_overflow(INFINITY);  // a term beyond 2⁶² in the coarsest quantum
   }
   stress_ = sums_.stress(cell_.volume());
 }
 
 void DemSystem::update_strain_rates() {
-  const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume()), viscosity = sums_.viscosity(cell_.volume());
-  const double tau_mean = options_.relaxation_time, tau_shape = deviatoric_relaxation_time(options_);
-  // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out and put back
-  // at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and chatters between the caps
-  // when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
-  double error[3], held[3], mean = 0.0;  // errors; with the dashpots' response taken out; its mean over the axes
+  const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume()),
+                        viscosity = sums_.viscosity(cell_.volume());
+  const double tau_mean = options_.relaxation_time,
+               tau_shape = deviatoric_relaxation_time(options_);
+  // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out
+  // and put back at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and
+  // chatters between the caps when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
+  double error[3], held[3],
+      mean = 0.0;  // errors; with the dashpots' response taken out; its mean over the axes
   for (int a = 0; a < 3; ++a) {
     error[a] = stress_(a, a) - options_.target_stress[a];
     held[a] = error[a] + viscosity[a] * cell_.strain_rate[a];
@@ -182,29 +202,33 @@ void DemSystem::update_strain_rates() {
   }
   for (int a = 0; a < 3; ++a) {
     const double c = stiffness[a], gamma = viscosity[a];
-    // One τ for both parts (the default): the single-τ_c expression as it always was, the same bits.
-    double rate = !(c > 0.0)             ? (error[a] > 0.0 ? 1.0 : -1.0)
-                  : tau_shape == tau_mean ? held[a] / (c * tau_mean + gamma)
-                                          : mean / (c * tau_mean + gamma) + (held[a] - mean) / (c * tau_shape + gamma);
+    // One τ for both parts (the default): the single-τ_c expression as it always was, the same
+    // bits.
+    double rate = !(c > 0.0) ? (error[a] > 0.0 ? 1.0 : -1.0)
+                  : tau_shape == tau_mean
+                      ? held[a] / (c * tau_mean + gamma)
+                      : mean / (c * tau_mean + gamma) + (held[a] - mean) / (c * tau_shape + gamma);
     rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
     cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rate;
   }
 }
 
 void DemSystem::step() {
-  // On a continuation ramp κ and dt follow the clock (a function of time_ alone: a restart recomputes them).
+  // On a continuation ramp κ and dt follow the clock (a function of time_ alone: a restart
+  // recomputes them).
   if (stages_.size() > 1) apply_level(level_at(time_));
   const double half = 0.5 * dt_, drag = settled_since_ >= 0.0 ? options_.settle_damping : 0.0;
-  // Flat arrays and written-out components, for the vectoriser (the same operations in the same order per
-  // component: the bits of the scalar loops). The owned count is read at each kick: a redistribution between the
-  // two changes it.
-  // Returns the largest |u|² after the kick (for the list's displacement bounds; a maximum is exact in any order).
+  // Flat arrays and written-out components, for the vectoriser (the same operations in the same
+  // order per component: the bits of the scalar loops). The owned count is read at each kick: a
+  // redistribution between the two changes it. Returns the largest |u|² after the kick (for the
+  // list's displacement bounds; a maximum is exact in any order).
   auto kick = [&] {
     const std::size_t n = p_.owned;
     double* u = p_.u.data()->data();
     const double* f = p_.force.data()->data();
     const double* m = p_.mass.data();
-    const double c0 = cell_.strain_rate[0] + drag, c1 = cell_.strain_rate[1] + drag, c2 = cell_.strain_rate[2] + drag;
+    const double c0 = cell_.strain_rate[0] + drag, c1 = cell_.strain_rate[1] + drag,
+                 c2 = cell_.strain_rate[2] + drag;
     double fastest2 = 0.0;
 #pragma omp simd reduction(max : fastest2)
     for (std::size_t i = 0; i < n; ++i) {
@@ -212,7 +236,8 @@ void DemSystem::step() {
       u[3 * i] += half * (f[3 * i] * inv_m - c0 * u[3 * i]);
       u[3 * i + 1] += half * (f[3 * i + 1] * inv_m - c1 * u[3 * i + 1]);
       u[3 * i + 2] += half * (f[3 * i + 2] * inv_m - c2 * u[3 * i + 2]);
-      const double v2 = u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] + u[3 * i + 2] * u[3 * i + 2];
+      const double v2 =
+          u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] + u[3 * i + 2] * u[3 * i + 2];
       fastest2 = fastest2 > v2 ? fastest2 : v2;
     }
     return fastest2;
@@ -237,34 +262,44 @@ void DemSystem::step() {
     cell_.length[a] *= factor;
     growth = std::max(growth, factor), longest = std::max(longest, cell_.length[a]);
   }
-  // The list's tests (one pass for both) only when the displacement bounds cannot prove them passed: a grain moved
-  // at most |u| Δt (L_new/L_old) this step, plus the rounding of its reduced position (ulp(1)·L).
+  // The list's tests (one pass for both) only when the displacement bounds cannot prove them
+  // passed: a grain moved at most |u| Δt (L_new/L_old) this step, plus the rounding of its reduced
+  // position (ulp(1)·L).
   list_.advance_bounds(fastest * dt_ * growth * (1.0 + 1e-9) + 1e-15 * longest, growth);
   NeighbourList::Excursions moved;
-  if (const auto bounded = list_.bounded(p_, cell_)) moved = *bounded;
-  else moved = list_.excursions(p_, cell_), list_.reset_bounds(moved);
-  // Whether any rank's list is stale travels while the step goes on as if none were (a rebuild comes once in
-  // hundreds of steps): every rank takes part in the ghost refresh either way, so the messages always match, and
-  // a rebuild discards what was computed. The same decisions as a blocking any() before the refresh.
+  if (const auto bounded = list_.bounded(p_, cell_))
+    moved = *bounded;
+  else
+    moved = list_.excursions(p_, cell_), list_.reset_bounds(moved);
+  // Whether any rank's list is stale travels while the step goes on as if none were (a rebuild
+  // comes once in hundreds of steps): every rank takes part in the ghost refresh either way, so the
+  // messages always match, and a rebuild discards what was computed. The same decisions as a
+  // blocking any() before the refresh.
   domain_->start_any(moved.stale);
   const auto rebuild = [this] { redistribute(), compute_forces(); };
   if (moved.stale) {
     domain_->refresh_ghosts(p_);
     domain_->finish_any();
     rebuild();
-  } else if (list_.resort_certain(p_, cell_, moved)) {  // (local: the forces are the same bits whenever it re-sorts)
+  } else if (list_.resort_certain(
+                 p_, cell_, moved)) {  // (local: the forces are the same bits whenever it re-sorts)
     domain_->refresh_ghosts(p_);
-    if (domain_->finish_any()) rebuild();
-    else list_.refresh_active(p_, cell_, moved), compute_forces();
+    if (domain_->finish_any())
+      rebuild();
+    else
+      list_.refresh_active(p_, cell_, moved), compute_forces();
   } else {
     // The pairs of two owned grains read no ghost: computed while the ghosts' copies travel.
     ContactForces started(p_, cell_, list_, options_.law, SumScales::from(sums_));
     domain_->start_refresh(p_);
     started.owned_pairs([this] { domain_->progress_refresh(); });
     domain_->finish_refresh(p_);
-    if (domain_->finish_any()) rebuild();
-    else if (list_.refresh_active(p_, cell_, moved)) compute_forces();  // a ghost's motion re-sorted: new slots
-    else compute_forces(&started);
+    if (domain_->finish_any())
+      rebuild();
+    else if (list_.refresh_active(p_, cell_, moved))
+      compute_forces();  // a ghost's motion re-sorted: new slots
+    else
+      compute_forces(&started);
   }
   update_strain_rates();
   kick();
@@ -281,7 +316,9 @@ EquilibriumCheck DemSystem::check() {
   std::int64_t rattlers = 0, contacts = 0;
   double max_force = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    kinetic += to_fixed(0.5 * p_.mass[i] * (p_.u[i][0] * p_.u[i][0] + p_.u[i][1] * p_.u[i][1] + p_.u[i][2] * p_.u[i][2]));
+    kinetic +=
+        to_fixed(0.5 * p_.mass[i] *
+                 (p_.u[i][0] * p_.u[i][0] + p_.u[i][1] * p_.u[i][1] + p_.u[i][2] * p_.u[i][2]));
     if (rattler[i]) {
       ++rattlers;
       continue;
@@ -297,36 +334,46 @@ EquilibriumCheck DemSystem::check() {
   c.max_force = domain_->max(max_force);
   c.kinetic_per_grain = from_fixed(kinetic) / static_cast<double>(grains_);
   for (int a = 0; a < 3; ++a)
-    c.stress_error = std::max(c.stress_error, std::abs(stress_(a, a) / options_.target_stress[a] - 1.0));
+    c.stress_error =
+        std::max(c.stress_error, std::abs(stress_(a, a) / options_.target_stress[a] - 1.0));
   phi_history_.emplace_back(time_, packing_fraction());
-  while (phi_history_.size() > 2 && phi_history_[1].first <= time_ - options_.phi_drift_window) phi_history_.pop_front();
+  while (phi_history_.size() > 2 && phi_history_[1].first <= time_ - options_.phi_drift_window)
+    phi_history_.pop_front();
   c.phi_drift = phi_history_.front().first <= time_ - options_.phi_drift_window
                     ? std::abs(packing_fraction() - phi_history_.front().second)
                     : INFINITY;
-  if (options_.settle_damping > 0.0 && settled_since_ < 0.0 && c.phi_drift < options_.settle_drift) settled_since_ = time_;
-  // Overlaps: a pair interpenetrated by the smaller radius means the run has blown up (all ranks decide together).
+  if (options_.settle_damping > 0.0 && settled_since_ < 0.0 && c.phi_drift < options_.settle_drift)
+    settled_since_ = time_;
+  // Overlaps: a pair interpenetrated by the smaller radius means the run has blown up (all ranks
+  // decide together).
   std::string pairs;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
       const std::uint32_t j = list_.partner(k);
       const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
-      const double h = p_.radius[i] + p_.radius[j] - std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      const double h =
+          p_.radius[i] + p_.radius[j] - std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
       const double relative = h / std::min(p_.radius[i], p_.radius[j]);
       c.max_overlap = std::max(c.max_overlap, relative);
       if (relative >= 1.0 && p_.gid[i] < p_.gid[j] && pairs.size() < 4000)
-        pairs += "gids " + std::to_string(p_.gid[i]) + " and " + std::to_string(p_.gid[j]) + ": overlap " +
-                 std::to_string(h) + " (radii " + std::to_string(p_.radius[i]) + ", " + std::to_string(p_.radius[j]) + ")\n";
+        pairs += "gids " + std::to_string(p_.gid[i]) + " and " + std::to_string(p_.gid[j]) +
+                 ": overlap " + std::to_string(h) + " (radii " + std::to_string(p_.radius[i]) +
+                 ", " + std::to_string(p_.radius[j]) + ")\n";
     }
   c.max_overlap = domain_->max(c.max_overlap);
   if (c.max_overlap >= 1.0)
-    throw BlowUpError("DEM stage: an overlap reached " + std::to_string(c.max_overlap) +
-                          " times the smaller radius at step " + std::to_string(steps_) +
-                          " (the dynamics blew up: use a smaller time_step_fraction or a larger stiffness)",
-                      pairs);
-  c.equilibrated = c.max_force < options_.force_tolerance && c.stress_error < options_.stress_tolerance &&
-                   c.kinetic_per_grain < options_.kinetic_tolerance && c.phi_drift < options_.phi_drift_tolerance;
+    throw BlowUpError(
+        "DEM stage: an overlap reached " + std::to_string(c.max_overlap) +
+            " times the smaller radius at step " + std::to_string(steps_) +
+            " (the dynamics blew up: use a smaller time_step_fraction or a larger stiffness)",
+        pairs);
+  c.equilibrated = c.max_force < options_.force_tolerance &&
+                   c.stress_error < options_.stress_tolerance &&
+                   c.kinetic_per_grain < options_.kinetic_tolerance &&
+                   c.phi_drift < options_.phi_drift_tolerance;
   c.equilibrated = c.equilibrated && !ramping(time_);
-  if (c.equilibrated && stages_.back().level < final_level_) {  // an equilibrium of a softer stage: stiffen
+  if (c.equilibrated &&
+      stages_.back().level < final_level_) {  // an equilibrium of a softer stage: stiffen
     set_stage(std::min(final_level_, stages_.back().level * options_.continuation_factor));
     c.equilibrated = false;
   }
@@ -354,7 +401,8 @@ void DemSystem::apply_level(double level) {
 NetworkStatistics DemSystem::statistics(std::vector<double>* sensitivity) {
   redistribute();
   const auto& t = options_.target_stress;
-  NetworkStatistics st = network_statistics(p_, cell_, list_, options_.law, (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
+  NetworkStatistics st = network_statistics(p_, cell_, list_, options_.law,
+                                            (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
   st.order = bond_order(p_, cell_, list_, *domain_);
   st.g_largest = pair_correlation(p_, cell_, st.species - 1, *domain_);
   return st;
@@ -370,7 +418,8 @@ std::vector<ContactRecord> DemSystem::contacts() {
       const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
       const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
       if (dist >= p_.radius[i] + p_.radius[j]) continue;
-      out.push_back({p_.gid[i], p_.gid[j], pair_force(p_, cell_, options_.law, static_cast<std::uint32_t>(i), j)});
+      out.push_back({p_.gid[i], p_.gid[j],
+                     pair_force(p_, cell_, options_.law, static_cast<std::uint32_t>(i), j)});
     }
   std::sort(out.begin(), out.end(), [](const ContactRecord& x, const ContactRecord& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;

@@ -7,7 +7,8 @@
 
 namespace phistar::engine::dem {
 
-PairCorrelation pair_correlation(const DemParticles& p, const PeriodicCell& cell, int species, Domain& domain) {
+PairCorrelation pair_correlation(const DemParticles& p, const PeriodicCell& cell, int species,
+                                 Domain& domain) {
   PairCorrelation out;
   out.species = species;
   std::vector<double> mine;  // reduced positions of this rank's grains of the species
@@ -23,7 +24,8 @@ PairCorrelation pair_correlation(const DemParticles& p, const PeriodicCell& cell
   const std::int64_t n_species = domain.sum(static_cast<std::int64_t>(n_mine));
   if (n_species < 2 || out.diameter <= 0.0) return out;
   const double D = out.diameter;
-  const double r_max = std::min(2.5 * D, 0.5 * std::min({cell.length[0], cell.length[1], cell.length[2]}));
+  const double r_max =
+      std::min(2.5 * D, 0.5 * std::min({cell.length[0], cell.length[1], cell.length[2]}));
   const auto bins = static_cast<std::size_t>(std::floor(r_max / (out.bin * D)));
   out.counts.assign(bins, 0);
   for (std::size_t i = 0; i < n_mine; ++i) {
@@ -42,7 +44,8 @@ PairCorrelation pair_correlation(const DemParticles& p, const PeriodicCell& cell
     const double a = k * out.bin * D, b = (k + 1) * out.bin * D;
     const double shell = 4.0 / 3.0 * std::numbers::pi * (b * b * b - a * a * a);
     out.r.push_back((k + 0.5) * out.bin);
-    out.g.push_back(static_cast<double>(out.counts[k]) / (static_cast<double>(n_species) * density * shell));
+    out.g.push_back(static_cast<double>(out.counts[k]) /
+                    (static_cast<double>(n_species) * density * shell));
   }
   return out;
 }

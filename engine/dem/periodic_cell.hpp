@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-/// The periodic orthorhombic cell of the DEM stage: h = diag(L1, L2, L3), positions kept in reduced coordinates
-/// s ∈ [0, 1)³ (r = h·s), so that deforming the cell moves every grain affinely with no re-wrapping and a rank's
-/// slab, stored as fractions of the cell, never needs repartitioning. Relative vectors are taken in reduced
-/// coordinates first (minimum image exact in s), then scaled: the same pair gives the same vector whichever
-/// rank or image computes it.
+/// The periodic orthorhombic cell of the DEM stage: h = diag(L1, L2, L3), positions kept in reduced
+/// coordinates s ∈ [0, 1)³ (r = h·s), so that deforming the cell moves every grain affinely with no
+/// re-wrapping and a rank's slab, stored as fractions of the cell, never needs repartitioning.
+/// Relative vectors are taken in reduced coordinates first (minimum image exact in s), then scaled:
+/// the same pair gives the same vector whichever rank or image computes it.
 #pragma once
 
 #include <cmath>
@@ -27,8 +27,8 @@ struct PeriodicCell {
     return r;
   }
 
-  /// Minimum image of a reduced difference of two coordinates in [0, 1): two compares, no rounding call, written
-  /// as selects so that the vectorised force kernel can use it.
+  /// Minimum image of a reduced difference of two coordinates in [0, 1): two compares, no rounding
+  /// call, written as selects so that the vectorised force kernel can use it.
   static double image(double ds) { return ds > 0.5 ? ds - 1.0 : (ds < -0.5 ? ds + 1.0 : ds); }
 
   /// Wraps a reduced coordinate into [0, 1).

@@ -18,10 +18,12 @@ std::uint32_t spread(std::uint32_t v) {
   return v;
 }
 
-/// Morton key of a reduced position in [0, 1)³ on a 2^10 grid per axis (30 bits: x, y, z interleaved).
+/// Morton key of a reduced position in [0, 1)³ on a 2^10 grid per axis (30 bits: x, y, z
+/// interleaved).
 std::uint32_t morton_key(const Vec3& s) {
   std::uint32_t c[3];
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint32_t>(std::clamp(s[k], 0.0, 1.0) * 1023.999);
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<std::uint32_t>(std::clamp(s[k], 0.0, 1.0) * 1023.999);
   return spread(c[0]) << 2 | spread(c[1]) << 1 | spread(c[2]);
 }
 

@@ -8,7 +8,9 @@
 
 namespace phistar::engine::dem {
 
-std::int64_t NetworkStatistics::grains_total() const { return std::accumulate(grains.begin(), grains.end(), std::int64_t{0}); }
+std::int64_t NetworkStatistics::grains_total() const {
+  return std::accumulate(grains.begin(), grains.end(), std::int64_t{0});
+}
 std::int64_t NetworkStatistics::rattlers_total() const {
   return std::accumulate(rattlers.begin(), rattlers.end(), std::int64_t{0});
 }
@@ -26,10 +28,13 @@ double NetworkStatistics::z_random(int i, int j) const {
   return ends > 0 ? zi * static_cast<double>(ends_j) / static_cast<double>(ends) : 0.0;
 }
 
-std::int64_t NetworkStatistics::isostatic_excess() const { return contacts - 3 * (grains_total() - rattlers_total() - 1); }
+std::int64_t NetworkStatistics::isostatic_excess() const {
+  return contacts - 3 * (grains_total() - rattlers_total() - 1);
+}
 
-NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& cell, const NeighbourList& list,
-                                     const ContactLaw& law, double pressure, Domain& domain,
+NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& cell,
+                                     const NeighbourList& list, const ContactLaw& law,
+                                     double pressure, Domain& domain,
                                      std::vector<double>* sensitivity) {
   NetworkStatistics st;
   const ContactNetwork net = find_contact_network(p, cell, list, domain);
@@ -37,17 +42,21 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
   int local_species = 0;
   for (std::size_t i = 0; i < n; ++i) local_species = std::max(local_species, p.species[i] + 1);
   const int S = st.species = static_cast<int>(domain.max(static_cast<double>(local_species)));
-  st.grains.assign(S, 0), st.rattlers.assign(S, 0), st.contact_ends.assign(S * S, 0), st.family.assign(S * S, 0);
+  st.grains.assign(S, 0), st.rattlers.assign(S, 0), st.contact_ends.assign(S * S, 0),
+      st.family.assign(S * S, 0);
   if (sensitivity) sensitivity->assign(n, 0.0);
 
-  // Per pair (once, from the owner of its lower-gid grain): force moments per family, stress, fabric.
-  // Fixed-point layout: [f, f² per family] then stress (6), then fabric (6), then Σ sensitivity per species.
+  // Per pair (once, from the owner of its lower-gid grain): force moments per family, stress,
+  // fabric. Fixed-point layout: [f, f² per family] then stress (6), then fabric (6), then Σ
+  // sensitivity per species.
   const int F = 2 * S * S, T = F, B = F + 6, V = F + 12;
   std::vector<FixedPoint> sums(static_cast<std::size_t>(V + S), 0);
   std::vector<double> carried;  // this rank's force-carrying pair forces, for the histogram
   auto symmetric_terms = [](double w, const Vec3& a, FixedPoint* out) {
-    out[0] += to_fixed(w * a[0] * a[0]), out[1] += to_fixed(w * a[1] * a[1]), out[2] += to_fixed(w * a[2] * a[2]);
-    out[3] += to_fixed(w * a[0] * a[1]), out[4] += to_fixed(w * a[0] * a[2]), out[5] += to_fixed(w * a[1] * a[2]);
+    out[0] += to_fixed(w * a[0] * a[0]), out[1] += to_fixed(w * a[1] * a[1]),
+        out[2] += to_fixed(w * a[2] * a[2]);
+    out[3] += to_fixed(w * a[0] * a[1]), out[4] += to_fixed(w * a[0] * a[2]),
+        out[5] += to_fixed(w * a[1] * a[2]);
   };
   for (std::size_t i = 0; i < n; ++i) {
     const int si = p.species[i];
@@ -90,13 +99,15 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
   st.contacts = domain.sum(st.contacts);
   st.touching = domain.sum(st.touching);
 
-  st.force_mean.assign(S * S, 0.0), st.force_width.assign(S * S, 0.0), st.force_rms.assign(S * S, 0.0);
+  st.force_mean.assign(S * S, 0.0), st.force_width.assign(S * S, 0.0),
+      st.force_rms.assign(S * S, 0.0);
   double total_f = 0.0;
   for (int a = 0; a < S; ++a)
     for (int b = a; b < S; ++b) {
       const double m = static_cast<double>(st.family[a * S + b]);
       if (m == 0) continue;
-      const double f1 = from_fixed(sums[2 * (a * S + b)]), f2 = from_fixed(sums[2 * (a * S + b) + 1]);
+      const double f1 = from_fixed(sums[2 * (a * S + b)]),
+                   f2 = from_fixed(sums[2 * (a * S + b) + 1]);
       total_f += f1;
       const double mean = f1 / m;
       st.force_mean[a * S + b] = mean / pressure;  // d_min = 1
@@ -105,16 +116,20 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
     }
   const auto symmetric = [&](int at, double scale) {
     Eigen::Matrix3d t;
-    const double xx = from_fixed(sums[at]), yy = from_fixed(sums[at + 1]), zz = from_fixed(sums[at + 2]);
-    const double xy = from_fixed(sums[at + 3]), xz = from_fixed(sums[at + 4]), yz = from_fixed(sums[at + 5]);
+    const double xx = from_fixed(sums[at]), yy = from_fixed(sums[at + 1]),
+                 zz = from_fixed(sums[at + 2]);
+    const double xy = from_fixed(sums[at + 3]), xz = from_fixed(sums[at + 4]),
+                 yz = from_fixed(sums[at + 5]);
     t << xx, xy, xz, xy, yy, yz, xz, yz, zz;
     return Eigen::Matrix3d(t * scale);
   };
   st.stress = symmetric(T, 1.0 / cell.volume());
-  st.fabric = st.contacts > 0 ? symmetric(B, 1.0 / static_cast<double>(st.contacts)) : Eigen::Matrix3d::Zero();
+  st.fabric = st.contacts > 0 ? symmetric(B, 1.0 / static_cast<double>(st.contacts))
+                              : Eigen::Matrix3d::Zero();
   st.sensitivity_mean.assign(S, 0.0);
   for (int s = 0; s < S; ++s)
-    if (st.grains[s] > 0) st.sensitivity_mean[s] = from_fixed(sums[V + s]) / static_cast<double>(st.grains[s]);
+    if (st.grains[s] > 0)
+      st.sensitivity_mean[s] = from_fixed(sums[V + s]) / static_cast<double>(st.grains[s]);
 
   // P(f/⟨f⟩): 50 bins of 0.1, the last one open.
   const double mean_f = st.contacts > 0 ? total_f / static_cast<double>(st.contacts) : 0.0;

@@ -18,7 +18,8 @@ double min_gap(const HardSphereState& s) {
   std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(n) * n * n);
   auto coord = [&](double x) { return std::min(n - 1, static_cast<int>(x / s.box * n)); };
   for (std::size_t i = 0; i < s.size(); ++i)
-    cells[(coord(s.position[i][0]) * n + coord(s.position[i][1])) * n + coord(s.position[i][2])].push_back(i);
+    cells[(coord(s.position[i][0]) * n + coord(s.position[i][1])) * n + coord(s.position[i][2])]
+        .push_back(i);
   const int lo = n >= 3 ? -1 : 0, hi = n >= 3 ? 1 : n - 1;
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -14,27 +14,33 @@ namespace phistar::engine {
 namespace {
 constexpr std::int32_t kShellEvent = -1;
 
-/// Minimum image of a difference known to lie within (−L, L): two compares instead of a libm rounding call.
+/// Minimum image of a difference known to lie within (−L, L): two compares instead of a libm
+/// rounding call.
 inline double wrap(double d, double box, double half) {
   if (d > half) return d - box;
   if (d < -half) return d + box;
   return d;
 }
-/// wrap() without branches, for loops whose pairs cross the box edge at random: d − box·{1, 0, −1}, the same
-/// value as wrap() for every d (x − (+0) = x, −0 included).
+/// wrap() without branches, for loops whose pairs cross the box edge at random: d − box·{1, 0, −1},
+/// the same value as wrap() for every d (x − (+0) = x, −0 included).
 inline double wrap_arithmetic(double d, double box, double half) {
   return d - box * static_cast<double>(static_cast<int>(d > half) - static_cast<int>(d < -half));
 }
 }  // namespace
 
 JammedError::JammedError(double phi_now, double z, double target)
-    : std::runtime_error("the growth jammed at phi = " + std::to_string(phi_now) + " (Z = PV/NkT = " +
-                         std::to_string(z) + ") before reaching phi1 = " + std::to_string(target) +
-                         "; lower the target or the growth rate"),
+    : std::runtime_error("the growth jammed at phi = " + std::to_string(phi_now) +
+                         " (Z = PV/NkT = " + std::to_string(z) + ") before reaching phi1 = " +
+                         std::to_string(target) + "; lower the target or the growth rate"),
       phi(phi_now) {}
 
 EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
-    : options_(options), box_(s.box), inv_box_(1.0 / s.box), half_box_(0.5 * s.box), n_(s.size()), tree_(s.size()) {
+    : options_(options),
+      box_(s.box),
+      inv_box_(1.0 / s.box),
+      half_box_(0.5 * s.box),
+      n_(s.size()),
+      tree_(s.size()) {
   if (n_ < 2) throw std::invalid_argument("event-driven dynamics needs at least two grains");
   if (!(options_.skin > 0.0)) throw std::invalid_argument("skin must be positive");
   p_.resize(n_);
@@ -57,8 +63,10 @@ EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
   phi_unit_ = vol * std::numbers::pi / 6.0 / (box_ * box_ * box_);
   ke_ = kinetic_energy();
   ke_target_ = ke_;
-  if (!(ke_ > 0.0)) throw std::invalid_argument("event-driven dynamics needs a positive kinetic energy");
-  const auto n_species = static_cast<std::size_t>(*std::max_element(species_.begin(), species_.end())) + 1;
+  if (!(ke_ > 0.0))
+    throw std::invalid_argument("event-driven dynamics needs a positive kinetic energy");
+  const auto n_species =
+      static_cast<std::size_t>(*std::max_element(species_.begin(), species_.end())) + 1;
   grids_.resize(n_species);
   cx_.resize(n_), cy_.resize(n_), cz_.resize(n_), shell_.resize(n_);
   nbr_.resize(n_);
@@ -80,11 +88,13 @@ void EventDrivenMd::set_growth_rate(double gamma) {
 }
 
 void EventDrivenMd::check_box(double scale) const {
-  // Shell overlap must be decided by a unique minimum image: two largest shells must fit in half the box.
+  // Shell overlap must be decided by a unique minimum image: two largest shells must fit in half
+  // the box.
   const double reach = 2.0 * (0.5 * base_max_ + options_.skin * base_min_) * scale;
   if (2.0 * reach >= box_)
-    throw std::invalid_argument("periodic box too small: L = " + std::to_string(box_ / (base_min_ * scale)) +
-                                " smallest diameters cannot hold two shells of the largest grains; use more grains");
+    throw std::invalid_argument(
+        "periodic box too small: L = " + std::to_string(box_ / (base_min_ * scale)) +
+        " smallest diameters cannot hold two shells of the largest grains; use more grains");
 }
 
 // ---------------------------------------------------------------- clock and particles
@@ -116,18 +126,20 @@ double EventDrivenMd::synchronise() {
 
 void EventDrivenMd::predict(std::size_t i) {
   const double dti = now_ - p_[i].t;
-  const double xi = p_[i].x + p_[i].vx * dti, yi = p_[i].y + p_[i].vy * dti, zi = p_[i].z + p_[i].vz * dti;
+  const double xi = p_[i].x + p_[i].vx * dti, yi = p_[i].y + p_[i].vy * dti,
+               zi = p_[i].z + p_[i].vz * dti;
   const double vxi = p_[i].vx, vyi = p_[i].vy, vzi = p_[i].vz;
   const double s = scale_at(now_);
   const double half_bi = 0.5 * base_[i];
   const double px = xi - cx_[i], py = yi - cy_[i], pz = zi - cz_[i];
-  double best = shell_exit_time(px * vxi + py * vyi + pz * vzi, px * px + py * py + pz * pz,
-                                vxi * vxi + vyi * vyi + vzi * vzi, shell_[i] - half_bi * s, half_bi * g_);
+  double best =
+      shell_exit_time(px * vxi + py * vyi + pz * vzi, px * px + py * py + pz * pz,
+                      vxi * vxi + vyi * vyi + vzi * vzi, shell_[i] - half_bi * s, half_bi * g_);
   std::int32_t partner = kShellEvent;
-  // Two passes: every neighbour's collision time across vector lanes (collision_time_of: the same bits as
-  // collision_time without its random branches), then the earliest in list order with the pruning test, which
-  // depends on the running best — a pair it prunes is never computed by a scalar search either, so round-off and
-  // ties pick the same partner as one.
+  // Two passes: every neighbour's collision time across vector lanes (collision_time_of: the same
+  // bits as collision_time without its random branches), then the earliest in list order with the
+  // pruning test, which depends on the running best — a pair it prunes is never computed by a
+  // scalar search either, so round-off and ties pick the same partner as one.
   const std::uint32_t* nbr = nbr_[i].data();
   const std::size_t m = nbr_[i].size();
   if (lane_.size() < 4 * m) lane_.resize(4 * m + 64);
@@ -154,8 +166,9 @@ void EventDrivenMd::predict(std::size_t i) {
     lane_t[k] = collision_time_of(B, C, A), lane_b[k] = B, lane_c[k] = C, lane_a[k] = A;
   }
   for (std::size_t k = 0; k < m; ++k) {
-    // A ≥ 0: the pair outruns the growth; with C > 0 the quadratic is convex and its root lies beyond C / (−2B),
-    // so a pair that cannot beat best is skipped (one receding faster than the growth has t = kNever anyway).
+    // A ≥ 0: the pair outruns the growth; with C > 0 the quadratic is convex and its root lies
+    // beyond C / (−2B), so a pair that cannot beat best is skipped (one receding faster than the
+    // growth has t = kNever anyway).
     if (lane_a[k] >= 0.0 && lane_c[k] > 0.0 && lane_c[k] >= -2.0 * lane_b[k] * best) continue;
     if (lane_t[k] < best) best = lane_t[k], partner = static_cast<std::int32_t>(nbr[k]);
   }
@@ -180,16 +193,19 @@ void EventDrivenMd::collide(std::size_t i, std::size_t j) {
   const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
   const double half_sum = 0.5 * (base_[i] + base_[j]);
   const double sigma = half_sum * scale_at(now_), a = half_sum * g_;
-  // Impulse that reverses B = r·v − σa (the rate of r² − σ²), i.e. elastic in the frame of the growing contact;
-  // reversing B rather than the gap rate guarantees the pair separates even when round-off left it overlapped.
+  // Impulse that reverses B = r·v − σa (the rate of r² − σ²), i.e. elastic in the frame of the
+  // growing contact; reversing B rather than the gap rate guarantees the pair separates even when
+  // round-off left it overlapped.
   const double B = dx * dvx + dy * dvy + dz * dvz - sigma * a;
   const double du = -2.0 * B / r;
   const double m_eff = 1.0 / (inv_mass_[i] + inv_mass_[j]);
   const double J = m_eff * du;
   const double nx = dx / r, ny = dy / r, nz = dz / r;
   const double u = (dx * dvx + dy * dvy + dz * dvz) / r;
-  p_[i].vx -= J * inv_mass_[i] * nx, p_[i].vy -= J * inv_mass_[i] * ny, p_[i].vz -= J * inv_mass_[i] * nz;
-  p_[j].vx += J * inv_mass_[j] * nx, p_[j].vy += J * inv_mass_[j] * ny, p_[j].vz += J * inv_mass_[j] * nz;
+  p_[i].vx -= J * inv_mass_[i] * nx, p_[i].vy -= J * inv_mass_[i] * ny,
+      p_[i].vz -= J * inv_mass_[i] * nz;
+  p_[j].vx += J * inv_mass_[j] * nx, p_[j].vy += J * inv_mass_[j] * ny,
+      p_[j].vz += J * inv_mass_[j] * nz;
   ke_ += J * (u + 0.5 * du);
   virial_ += J * r;
   block_virial_ += J * r;
@@ -201,16 +217,17 @@ void EventDrivenMd::collide(std::size_t i, std::size_t j) {
 
 double EventDrivenMd::skin_now() const {
   const double s = scale_at(now_);
-  const double skin = std::max(options_.skin, options_.dilute_skin / packing_fraction()) * base_min_ * s;
-  // Two of the largest shells must fit in half the box (unique minimum image); check_box() guarantees that the
-  // plain skin does, so only the dilute enlargement can need this cap.
+  const double skin =
+      std::max(options_.skin, options_.dilute_skin / packing_fraction()) * base_min_ * s;
+  // Two of the largest shells must fit in half the box (unique minimum image); check_box()
+  // guarantees that the plain skin does, so only the dilute enlargement can need this cap.
   const double cap = 0.25 * box_ - 0.5 * base_max_ * s;
   return std::max(options_.skin * base_min_ * s, std::min(skin, cap));
 }
 
 void EventDrivenMd::refresh_shells_if_skin_shrank() {
-  // Shells and grid cells sized in a dilute stage would stay oversized as Φ rises; renew them all once the
-  // skin has shrunk by a fifth (a handful of times per growth run).
+  // Shells and grid cells sized in a dilute stage would stay oversized as Φ rises; renew them all
+  // once the skin has shrunk by a fifth (a handful of times per growth run).
   if (skin_now() < 0.8 * skin_built_) build_all_shells();
 }
 
@@ -239,10 +256,10 @@ void EventDrivenMd::rebuild_grid(std::size_t k) {
   g.max_shell = 0.0;
   for (std::size_t i = 0; i < n_; ++i)
     if (static_cast<std::size_t>(species_[i]) == k) g.max_shell = std::max(g.max_shell, shell_[i]);
-  // Cells of one shell diameter, searched ±1 (27 cells): cells of one radius searched ±2 (corners skipped) scan
-  // ~40 % less volume, but visit ~3× more cells, and a visited cell's two dependent loads cost more than the
-  // candidates saved (bench_ls +9–13 %, RESULTS.md, ninth session). 5 % head-room so that growth does not force
-  // a rebuild at the next shell event.
+  // Cells of one shell diameter, searched ±1 (27 cells): cells of one radius searched ±2 (corners
+  // skipped) scan ~40 % less volume, but visit ~3× more cells, and a visited cell's two dependent
+  // loads cost more than the candidates saved (bench_ls +9–13 %, RESULTS.md, ninth session). 5 %
+  // head-room so that growth does not force a rebuild at the next shell event.
   g.n = std::max(1, static_cast<int>(std::floor(box_ / (2.0 * g.max_shell * 1.05))));
   g.cell = box_ / g.n;
   g.cells.assign(static_cast<std::size_t>(g.n) * g.n * g.n, {});
@@ -258,8 +275,9 @@ void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
     if (g.cells.empty()) continue;
     const double range = shell_[i] + g.max_shell;
     const int reach = static_cast<int>(std::ceil(range / g.cell));
-    // Per dimension: the wrapped cell coordinates to visit and the squared distance from c_i to each slab, so
-    // that cells beyond `range` (the corners of the block) are skipped without a modulo in the inner loops.
+    // Per dimension: the wrapped cell coordinates to visit and the squared distance from c_i to
+    // each slab, so that cells beyond `range` (the corners of the block) are skipped without a
+    // modulo in the inner loops.
     int cell[3][kMaxSpan];
     double gap2[3][kMaxSpan];
     int span = 0;
@@ -286,8 +304,9 @@ void EventDrivenMd::link_neighbours_of(std::size_t i, bool only_higher) {
         const int row = (cell[0][a] * g.n + cell[1][b]) * g.n;
         for (int c = 0; c < span; ++c) {
           if (ab + gap2[2][c] > range2) continue;
-          // One branch per candidate, on the answer (the eligibility tests and the wrap are arithmetic: each
-          // was a branch taken at random, on the side of i a candidate's index falls or of the box edge).
+          // One branch per candidate, on the answer (the eligibility tests and the wrap are
+          // arithmetic: each was a branch taken at random, on the side of i a candidate's index
+          // falls or of the box edge).
           for (const Grid::Entry& e : g.cells[row + cell[2][c]]) {
             const std::uint32_t j = e.id;
             const bool eligible = (j != i) & (!only_higher | (j > i));
@@ -339,7 +358,8 @@ void EventDrivenMd::rebuild_shell(std::size_t i) {
   shell_[i] = 0.5 * base_[i] * scale_at(now_) + skin_now();
   grid_insert(i);
   Grid& g = grids_[species_[i]];
-  if (2.0 * g.max_shell > g.cell) rebuild_grid(static_cast<std::size_t>(species_[i]));  // keep the ±1 search
+  if (2.0 * g.max_shell > g.cell)
+    rebuild_grid(static_cast<std::size_t>(species_[i]));  // keep the ±1 search
   link_neighbours_of(i, false);
   ++counters_.shell_rebuilds;
 }
@@ -379,7 +399,8 @@ double EventDrivenMd::run(double t_stop, std::uint64_t max_collisions) {
       collide(i, static_cast<std::size_t>(p));
       predict(i);
       predict(static_cast<std::size_t>(p));
-      if (g_ > 0.0 && std::abs(ke_ / ke_target_ - 1.0) > tol) t_stop -= rescale_temperature();  // clock re-based
+      if (g_ > 0.0 && std::abs(ke_ / ke_target_ - 1.0) > tol)
+        t_stop -= rescale_temperature();  // clock re-based
       if (counters_.collisions - block_start_ >= n_) {
         const double z = 1.0 + block_virial_ / (3.0 * static_cast<double>(n_) * block_kt_time_);
         block_start_ = counters_.collisions, block_virial_ = 0.0, block_kt_time_ = 0.0;
@@ -398,7 +419,8 @@ void EventDrivenMd::run_collisions(std::uint64_t n) {
 void EventDrivenMd::grow_to(double phi) {
   if (!(g_ > 0.0)) throw std::invalid_argument("grow_to needs a positive growth rate");
   const double s_target = std::cbrt(phi / phi_unit_);
-  if (!(s_target > s_ref_)) throw std::invalid_argument("grow_to: target packing fraction is not above the current one");
+  if (!(s_target > s_ref_))
+    throw std::invalid_argument("grow_to: target packing fraction is not above the current one");
   check_box(s_target);
   synchronise();
   const double t_end = (s_target - s_ref_) / g_;
@@ -417,19 +439,22 @@ double EventDrivenMd::packing_fraction() const {
 
 double EventDrivenMd::kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) e += mass_[i] * (p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy + p_[i].vz * p_[i].vz);
+  for (std::size_t i = 0; i < n_; ++i)
+    e += mass_[i] * (p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy + p_[i].vz * p_[i].vz);
   return 0.5 * e;
 }
 
 Vec3 EventDrivenMd::momentum() const {
   Vec3 p{0, 0, 0};
-  for (std::size_t i = 0; i < n_; ++i) p[0] += mass_[i] * p_[i].vx, p[1] += mass_[i] * p_[i].vy, p[2] += mass_[i] * p_[i].vz;
+  for (std::size_t i = 0; i < n_; ++i)
+    p[0] += mass_[i] * p_[i].vx, p[1] += mass_[i] * p_[i].vy, p[2] += mass_[i] * p_[i].vz;
   return p;
 }
 
 double EventDrivenMd::momentum_scale() const {
   double p = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) p += mass_[i] * std::sqrt(p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy + p_[i].vz * p_[i].vz);
+  for (std::size_t i = 0; i < n_; ++i)
+    p += mass_[i] * std::sqrt(p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy + p_[i].vz * p_[i].vz);
   return p;
 }
 

@@ -1,22 +1,25 @@
 // SPDX-License-Identifier: MIT
-/// Event-driven dynamics of elastic hard spheres, at fixed Φ or growing (Lubachevsky–Stillinger), serial.
+/// Event-driven dynamics of elastic hard spheres, at fixed Φ or growing (Lubachevsky–Stillinger),
+/// serial.
 ///
-/// Algorithm. Every diameter is base_i · s(t) with s linear in t, so contact times solve a quadratic
-/// (collision_time.hpp). Each sphere lives in a *neighbour shell* — a sphere of radius R_i = r_i + δ around a
-/// fixed centre — and only pairs whose shells overlap can collide before one of them leaves its shell
-/// (Donev, Torquato & Stillinger 2005). Shell exit is an event like a collision; it rebuilds that particle's
-/// shell and its symmetric neighbour list from per-species cell grids (cell ≥ one shell radius of that
-/// species), so a small grain never scans large-grain-sized cells full of small grains: the 1:3 mixture costs
-/// about what one size costs. Each particle holds one event (EventTree); an event whose partner has collided
-/// since is detected by the partner's collision counter and simply re-predicted (lazy invalidation). Positions
-/// are stored at each particle's own last event time.
+/// Algorithm. Every diameter is base_i · s(t) with s linear in t, so contact times solve a
+/// quadratic (collision_time.hpp). Each sphere lives in a *neighbour shell* — a sphere of radius
+/// R_i = r_i + δ around a fixed centre — and only pairs whose shells overlap can collide before one
+/// of them leaves its shell (Donev, Torquato & Stillinger 2005). Shell exit is an event like a
+/// collision; it rebuilds that particle's shell and its symmetric neighbour list from per-species
+/// cell grids (cell ≥ one shell radius of that species), so a small grain never scans
+/// large-grain-sized cells full of small grains: the 1:3 mixture costs about what one size costs.
+/// Each particle holds one event (EventTree); an event whose partner has collided since is detected
+/// by the partner's collision counter and simply re-predicted (lazy invalidation). Positions are
+/// stored at each particle's own last event time.
 ///
-/// Thermostat. Collisions of growing spheres add energy. When the kinetic temperature leaves 1 ± tolerance the
-/// system is synchronised, velocities are rescaled to kT = T0 and every event is re-predicted, so the growth
-/// rate γ = (d d_min/dt) / sqrt(kT/m_min) stays what the job asked for. Between rescales the clock is re-based
-/// to 0 to keep event times small.
+/// Thermostat. Collisions of growing spheres add energy. When the kinetic temperature leaves 1 ±
+/// tolerance the system is synchronised, velocities are rescaled to kT = T0 and every event is
+/// re-predicted, so the growth rate γ = (d d_min/dt) / sqrt(kT/m_min) stays what the job asked for.
+/// Between rescales the clock is re-based to 0 to keep event times small.
 ///
-/// Invariants: no overlap beyond round-off at any event; elastic fixed-Φ runs conserve energy and momentum.
+/// Invariants: no overlap beyond round-off at any event; elastic fixed-Φ runs conserve energy and
+/// momentum.
 #pragma once
 
 #include <cstdint>
@@ -29,17 +32,21 @@
 namespace phistar::engine {
 
 struct EdmdOptions {
-  /// Shell thickness δ in units of the current smallest diameter: max(skin, dilute_skin / Φ). The second term
-  /// (of the order of a mean free path, λ ≈ d / (6√2 Φ)) keeps dilute stages from spending an event per skin crossed.
+  /// Shell thickness δ in units of the current smallest diameter: max(skin, dilute_skin / Φ). The
+  /// second term (of the order of a mean free path, λ ≈ d / (6√2 Φ)) keeps dilute stages from
+  /// spending an event per skin crossed.
   double skin = 0.2;
   double dilute_skin = 0.1;
-  double temperature_tolerance = 0.05;  ///< rescale velocities when |T/T0 − 1| exceeds this (growth only)
-  /// A growth whose collision-virial Z (over the last N collisions) exceeds this has jammed: Φ1 is beyond the
-  /// jamming density reachable at this rate, and grow_to throws JammedError instead of grinding forever.
+  double temperature_tolerance =
+      0.05;  ///< rescale velocities when |T/T0 − 1| exceeds this (growth only)
+  /// A growth whose collision-virial Z (over the last N collisions) exceeds this has jammed: Φ1 is
+  /// beyond the jamming density reachable at this rate, and grow_to throws JammedError instead of
+  /// grinding forever.
   double max_reduced_pressure = 1e4;
 };
 
-/// Thrown by grow_to when the packing jams before the target Φ (see EdmdOptions::max_reduced_pressure).
+/// Thrown by grow_to when the packing jams before the target Φ (see
+/// EdmdOptions::max_reduced_pressure).
 class JammedError : public std::runtime_error {
  public:
   JammedError(double phi, double z, double target);
@@ -63,8 +70,8 @@ class EventDrivenMd {
 
   /// Runs until n more collisions have happened.
   void run_collisions(std::uint64_t n);
-  /// Grows until Φ equals phi (exactly, up to the rounding of one cube root); needs γ > 0 and phi > Φ now.
-  /// Throws std::invalid_argument when the box is too small for the grains at phi.
+  /// Grows until Φ equals phi (exactly, up to the rounding of one cube root); needs γ > 0 and phi >
+  /// Φ now. Throws std::invalid_argument when the box is too small for the grains at phi.
   void grow_to(double phi);
 
   double packing_fraction() const;
@@ -73,7 +80,8 @@ class EventDrivenMd {
   /// Σ m |v| (the scale against which momentum conservation is judged).
   double momentum_scale() const;
   std::uint64_t collisions() const { return counters_.collisions; }
-  /// Collisions per grain in the convention of LS codes: collisions / N (each grain takes part in twice as many).
+  /// Collisions per grain in the convention of LS codes: collisions / N (each grain takes part in
+  /// twice as many).
   double collisions_per_particle() const;
   const EdmdCounters& counters() const { return counters_; }
   /// Mean length of the neighbour lists (a cost indicator for benchmarks).
@@ -92,7 +100,8 @@ class EventDrivenMd {
     double cell = 0.0;
     int n = 1;
     double max_shell = 0.0;  ///< largest shell radius registered in this grid
-    /// Shell centres stored contiguously per cell, so a neighbour search streams memory instead of chasing links.
+    /// Shell centres stored contiguously per cell, so a neighbour search streams memory instead of
+    /// chasing links.
     struct Entry {
       double x, y, z, shell;
       std::uint32_t id;
@@ -117,7 +126,8 @@ class EventDrivenMd {
   /// Brings every particle to now and re-bases the clock to 0; returns the old now.
   double synchronise();
   double rescale_temperature();
-  /// Runs events up to t_stop or max_collisions; returns the block Z when a growth jams (> max), else 0.
+  /// Runs events up to t_stop or max_collisions; returns the block Z when a growth jams (> max),
+  /// else 0.
   double run(double t_stop, std::uint64_t max_collisions);
   void check_box(double scale) const;
 
@@ -137,7 +147,8 @@ class EventDrivenMd {
   std::vector<std::vector<std::uint32_t>> nbr_;
   std::vector<double> lane_;  ///< predict()'s per-neighbour scratch (t, B, C, A)
   std::vector<Grid> grids_;
-  std::vector<std::int32_t> cell_, slot_;  ///< where each particle's entry sits in its species' grid
+  std::vector<std::int32_t> cell_,
+      slot_;  ///< where each particle's entry sits in its species' grid
   // events
   EventTree tree_;
   std::vector<std::int32_t> partner_;

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-/// One pending event per particle in a complete binary tournament tree: leaf i holds particle i's event time,
-/// each inner node the index of the earliest leaf below it. update() is O(log N) with no allocation, the minimum
-/// is O(1), and since a particle has exactly one slot, rescheduling overwrites instead of leaving stale entries
-/// behind (stale *content* — a partner that has collided since — is caught lazily by collision counters).
-/// Ties resolve to the lower index, so the event order is deterministic.
+/// One pending event per particle in a complete binary tournament tree: leaf i holds particle i's
+/// event time, each inner node the index of the earliest leaf below it. update() is O(log N) with
+/// no allocation, the minimum is O(1), and since a particle has exactly one slot, rescheduling
+/// overwrites instead of leaving stale entries behind (stale *content* — a partner that has
+/// collided since — is caught lazily by collision counters). Ties resolve to the lower index, so
+/// the event order is deterministic.
 #pragma once
 
 #include <cstdint>
@@ -25,12 +26,14 @@ class EventTree {
 
   void update(std::size_t i, double t) {
     time_[i] = t;
-    for (std::size_t k = (leaves_ + i) >> 1; k >= 1; k >>= 1) node_[k] = pick(node_[2 * k], node_[2 * k + 1]);
+    for (std::size_t k = (leaves_ + i) >> 1; k >= 1; k >>= 1)
+      node_[k] = pick(node_[2 * k], node_[2 * k + 1]);
   }
   std::size_t top() const { return node_[1]; }
   double top_time() const { return time_[node_[1]]; }
   double time(std::size_t i) const { return time_[i]; }
-  /// Subtracts t0 from every time (re-basing the clock after a synchronisation); order is unchanged.
+  /// Subtracts t0 from every time (re-basing the clock after a synchronisation); order is
+  /// unchanged.
   void shift(double t0) {
     for (std::size_t i = 0; i < n_; ++i) time_[i] -= t0;
   }

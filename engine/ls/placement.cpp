@@ -7,7 +7,9 @@
 
 namespace phistar::engine {
 
-double box_for_packing_fraction(const Composition& c, double phi) { return std::cbrt(c.solid_volume() / phi); }
+double box_for_packing_fraction(const Composition& c, double phi) {
+  return std::cbrt(c.solid_volume() / phi);
+}
 
 namespace {
 
@@ -23,7 +25,9 @@ class PlacementGrid {
     auto w = [this](int k) { return (k % n_ + n_) % n_; };
     return (static_cast<std::size_t>(w(a)) * n_ + w(b)) * n_ + w(c);
   }
-  void insert(const Vec3& p, std::size_t id) { cells_[index(coord(p[0]), coord(p[1]), coord(p[2]))].push_back(id); }
+  void insert(const Vec3& p, std::size_t id) {
+    cells_[index(coord(p[0]), coord(p[1]), coord(p[2]))].push_back(id);
+  }
 
   /// True when a sphere of diameter d at p overlaps no placed sphere.
   bool free(const Vec3& p, double d, const HardSphereState& s) const {
@@ -33,7 +37,8 @@ class PlacementGrid {
     for (int a = lo; a <= hi; ++a)
       for (int b = lo; b <= hi; ++b)
         for (int c = lo; c <= hi; ++c) {
-          const auto& cell = n_ >= 3 ? cells_[index(c0 + a, c1 + b, c2 + c)] : cells_[index(a, b, c)];
+          const auto& cell =
+              n_ >= 3 ? cells_[index(c0 + a, c1 + b, c2 + c)] : cells_[index(a, b, c)];
           for (std::size_t j : cell) {
             double r2 = 0.0;
             for (int k = 0; k < 3; ++k) {
@@ -54,7 +59,8 @@ class PlacementGrid {
   std::vector<std::vector<std::size_t>> cells_;
 };
 
-void fill_species_and_ids(HardSphereState& s, const std::vector<std::int32_t>& species, const Composition& c) {
+void fill_species_and_ids(HardSphereState& s, const std::vector<std::int32_t>& species,
+                          const Composition& c) {
   s.species = species;
   s.diameter.resize(species.size());
   s.id.resize(species.size());
@@ -67,15 +73,19 @@ void fill_species_and_ids(HardSphereState& s, const std::vector<std::int32_t>& s
 
 }  // namespace
 
-HardSphereState place_random(const Composition& c, double phi, Rng& rng, std::int64_t max_failures) {
+HardSphereState place_random(const Composition& c, double phi, Rng& rng,
+                             std::int64_t max_failures) {
   HardSphereState s;
   s.box = box_for_packing_fraction(c, phi);
   if (s.box < 2.0 * c.max_diameter())
-    throw PlacementError("the periodic box (L = " + std::to_string(s.box) + ") is smaller than two of the largest grains");
-  // Species order: largest first. Ids follow placement order within the file's species order (species-major).
+    throw PlacementError("the periodic box (L = " + std::to_string(s.box) +
+                         ") is smaller than two of the largest grains");
+  // Species order: largest first. Ids follow placement order within the file's species order
+  // (species-major).
   std::vector<std::int32_t> species;
   for (std::size_t k = c.species.size(); k-- > 0;)
-    species.insert(species.end(), static_cast<std::size_t>(c.species[k].count), static_cast<std::int32_t>(k));
+    species.insert(species.end(), static_cast<std::size_t>(c.species[k].count),
+                   static_cast<std::int32_t>(k));
   fill_species_and_ids(s, species, c);
   s.position.resize(species.size());
   PlacementGrid grid(s.box, c.max_diameter());
@@ -89,9 +99,11 @@ HardSphereState place_random(const Composition& c, double phi, Rng& rng, std::in
         break;
       }
       if (++failures >= max_failures)
-        throw PlacementError("random sequential addition jammed: placed " + std::to_string(i) + " of " +
-                             std::to_string(species.size()) + " grains before " + std::to_string(max_failures) +
-                             " consecutive failed tries (RSA jams near 0.38 for one size; use a lower phi or an FCC lattice)");
+        throw PlacementError("random sequential addition jammed: placed " + std::to_string(i) +
+                             " of " + std::to_string(species.size()) + " grains before " +
+                             std::to_string(max_failures) +
+                             " consecutive failed tries (RSA jams near 0.38 for one size; use a "
+                             "lower phi or an FCC lattice)");
     }
   }
   return s;
@@ -100,9 +112,11 @@ HardSphereState place_random(const Composition& c, double phi, Rng& rng, std::in
 HardSphereState place_fcc(const Composition& c, double phi) {
   if (c.species.size() != 1) throw PlacementError("an FCC lattice needs a single species");
   const std::int64_t n = c.total();
-  const auto cells = static_cast<std::int64_t>(std::llround(std::cbrt(static_cast<double>(n) / 4.0)));
+  const auto cells =
+      static_cast<std::int64_t>(std::llround(std::cbrt(static_cast<double>(n) / 4.0)));
   if (4 * cells * cells * cells != n)
-    throw PlacementError("an FCC lattice needs N = 4n³ grains (e.g. 1372, 2916, 4000); N = " + std::to_string(n));
+    throw PlacementError("an FCC lattice needs N = 4n³ grains (e.g. 1372, 2916, 4000); N = " +
+                         std::to_string(n));
   const double phi_max = std::numbers::pi / (3.0 * std::numbers::sqrt2);
   if (phi > phi_max) throw PlacementError("an FCC lattice cannot exceed Φ = π/(3√2) ≈ 0.74048");
   HardSphereState s;
@@ -116,7 +130,8 @@ HardSphereState place_fcc(const Composition& c, double phi) {
       for (std::int64_t z = 0; z < cells; ++z)
         for (const auto& b : basis) {
           // Offset by a/4 so no site sits exactly on the wrap boundary.
-          s.position.push_back({(x + b[0] + 0.25) * a, (y + b[1] + 0.25) * a, (z + b[2] + 0.25) * a});
+          s.position.push_back(
+              {(x + b[0] + 0.25) * a, (y + b[1] + 0.25) * a, (z + b[2] + 0.25) * a});
           ++i;
         }
   return s;

@@ -12,8 +12,8 @@ namespace phistar::engine {
 
 namespace {
 
-/// Z is measured over the last 1 % of the growth (in s, the diameter scale), or over the second half of a
-/// mixing run (the first half lets a lattice melt).
+/// Z is measured over the last 1 % of the growth (in s, the diameter scale), or over the second
+/// half of a mixing run (the first half lets a lattice melt).
 constexpr double kGrowthWindow = 0.01;
 
 struct Agitated {
@@ -41,7 +41,11 @@ Agitated agitate(const HardSphereState& start, const SeedSpec& spec, double gamm
     md.reset_virial();
     md.grow_to(spec.phi1);
   }
-  Agitated a{md.state(), md.packing_fraction(), md.collisions_per_particle(), md.reduced_pressure(), md.counters(),
+  Agitated a{md.state(),
+             md.packing_fraction(),
+             md.collisions_per_particle(),
+             md.reduced_pressure(),
+             md.counters(),
              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
   return a;
 }
@@ -87,7 +91,8 @@ SeedReport run_seeding(const SeedSpec& spec) {
       const double error = std::abs(n / target - 1.0);
       if (error < best_error) best_error = error, best = std::move(a), r.growth_rate = gamma;
       if (error <= spec.target_tolerance) break;
-      // n ≈ c·γ^(−α): α = 1 at first, then the slope measured between the last two runs (secant in log–log).
+      // n ≈ c·γ^(−α): α = 1 at first, then the slope measured between the last two runs (secant in
+      // log–log).
       double alpha = 1.0;
       if (prev_gamma > 0.0 && prev_gamma != gamma && prev_n > 0.0 && n > 0.0) {
         const double measured = -std::log(n / prev_n) / std::log(gamma / prev_gamma);

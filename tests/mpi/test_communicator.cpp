@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// On exactly 2 ranks: rank 0 parses the job and seeds; the job text and the seeded state reach rank 1 bit for
-// bit, and rank 1 resolves the same job from the text (what `phistar run` will rely on before the scatter); the
-// nonblocking exchange of the ghost refresh delivers what the collective one does, and the started any() of the
-// step's staleness vote answers what the blocking one does, with a refresh in flight beside it; the transport
-// defaults are set before MPI_Init unless the user set them.
+// On exactly 2 ranks: rank 0 parses the job and seeds; the job text and the seeded state reach rank
+// 1 bit for bit, and rank 1 resolves the same job from the text (what `phistar run` will rely on
+// before the scatter); the nonblocking exchange of the ghost refresh delivers what the collective
+// one does, and the started any() of the step's staleness vote answers what the blocking one does,
+// with a refresh in flight beside it; the transport defaults are set before MPI_Init unless the
+// user set them.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -64,14 +65,16 @@ TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
   ASSERT_EQ(state.size(), local.size());
   std::int64_t mismatches = 0;
   for (std::size_t i = 0; i < state.size(); ++i)
-    mismatches += std::memcmp(state.position[i].data(), local.position[i].data(), 3 * sizeof(double)) != 0;
+    mismatches +=
+        std::memcmp(state.position[i].data(), local.position[i].data(), 3 * sizeof(double)) != 0;
   EXPECT_EQ(comm.sum(mismatches), 0);
   EXPECT_EQ(comm.sum(static_cast<std::int64_t>(state.size())), 2 * 300);
 }
 
 TEST(Communicator, StartedExchangesDeliverWhatTheBlockingOneDoes) {
-  // Uneven counts, a message to oneself and one empty direction per round; several exchanges in flight one after
-  // the other through one PendingExchange, each checked against the collective exchange of the same data.
+  // Uneven counts, a message to oneself and one empty direction per round; several exchanges in
+  // flight one after the other through one PendingExchange, each checked against the collective
+  // exchange of the same data.
   const auto comm = decomposition::Communicator::world();
   const int me = comm.rank(), ranks = comm.size();
   decomposition::PendingExchange pending;
@@ -80,7 +83,8 @@ TEST(Communicator, StartedExchangesDeliverWhatTheBlockingOneDoes) {
     std::vector<std::byte> send;
     for (int r = 0; r < ranks; ++r) {
       const std::size_t n = (round + me + r) % 3 == 0 ? 0 : 1000 * (1 + round) + 17 * (me + 2 * r);
-      for (std::size_t k = 0; k < n; ++k) send.push_back(static_cast<std::byte>((k * 31 + me * 7 + r + round) & 0xff));
+      for (std::size_t k = 0; k < n; ++k)
+        send.push_back(static_cast<std::byte>((k * 31 + me * 7 + r + round) & 0xff));
       send_offset[r + 1] = send.size();
     }
     std::vector<std::size_t> recv_offset;
@@ -95,8 +99,8 @@ TEST(Communicator, StartedExchangesDeliverWhatTheBlockingOneDoes) {
 }
 
 TEST(Communicator, StartedAnyAnswersWhatTheBlockingOneDoesBesideAnExchange) {
-  // Every pattern of votes over the ranks (2 ranks: 4 patterns), as DemSystem::step uses it: the vote started,
-  // then a point-to-point exchange started and finished, then the vote finished.
+  // Every pattern of votes over the ranks (2 ranks: 4 patterns), as DemSystem::step uses it: the
+  // vote started, then a point-to-point exchange started and finished, then the vote finished.
   const auto comm = decomposition::Communicator::world();
   const int me = comm.rank(), ranks = comm.size();
   std::vector<std::size_t> offset(ranks + 1);

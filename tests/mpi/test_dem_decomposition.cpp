@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The DEM stage on exactly 2 ranks, against the same computation on one process:
-//  - halo completeness: every pair within the neighbour cutoff is listed, once from each side, on 2 ranks (rank
-//    grid cut along x, along y, METIS blocks) and on 1 rank (periodic images through the minimum image);
+//  - halo completeness: every pair within the neighbour cutoff is listed, once from each side, on 2
+//  ranks (rank
+//    grid cut along x, along y, METIS blocks) and on 1 rank (periodic images through the minimum
+//    image);
 //  - migration: after many steps of moving grains every global id is owned exactly once;
-//  - the same forces and global sums, bitwise, for the same configuration, also when computed in two parts
+//  - the same forces and global sums, bitwise, for the same configuration, also when computed in
+//  two parts
 //    around the ghost refresh (the first reading no ghost);
 //  - the ghost refresh copies the owners' current positions and velocities, bit for bit;
 //  - the same trajectory, bitwise (positions, velocities, cell), over steps that migrate grains.
@@ -34,7 +37,8 @@ using namespace phistar::engine::dem;
 using decomposition::Communicator;
 
 namespace {
-/// A dense 1:3 binary state (N = 700, Φ = 0.62), the same on every rank (the seeding stage is deterministic).
+/// A dense 1:3 binary state (N = 700, Φ = 0.62), the same on every rank (the seeding stage is
+/// deterministic).
 const HardSphereState& dense_binary() {
   static const HardSphereState state = [] {
     SeedSpec spec;
@@ -55,21 +59,27 @@ std::vector<Layout> two_rank_layouts() {
   const auto blocks = decomposition::block_grid({s.box, s.box, s.box}, 3.3);
   return {{"grid 2x1x1", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1})},
           {"grid 1x2x1", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 2, 1})},
-          {"metis", std::make_shared<decomposition::BlockPartition>(
-                        decomposition::metis_partition(blocks, decomposition::block_work(s, blocks), 2))}};
+          {"metis", std::make_shared<decomposition::BlockPartition>(decomposition::metis_partition(
+                        blocks, decomposition::block_work(s, blocks), 2))}};
 }
 
-/// The seeded state as the DEM stage receives it: everything on rank 0 of `comm`, nothing elsewhere.
-HardSphereState on_first_rank(const Communicator& comm) { return comm.rank() == 0 ? dense_binary() : HardSphereState{}; }
+/// The seeded state as the DEM stage receives it: everything on rank 0 of `comm`, nothing
+/// elsewhere.
+HardSphereState on_first_rank(const Communicator& comm) {
+  return comm.rank() == 0 ? dense_binary() : HardSphereState{};
+}
 
-std::int64_t differ(const void* a, const void* b, std::size_t bytes) { return std::memcmp(a, b, bytes) != 0; }
+std::int64_t differ(const void* a, const void* b, std::size_t bytes) {
+  return std::memcmp(a, b, bytes) != 0;
+}
 }  // namespace
 
 TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
   const auto world = Communicator::world();
   const double skin = 0.3;
   auto layouts = two_rank_layouts();
-  layouts.push_back({"one rank", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1})});
+  layouts.push_back(
+      {"one rank", std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1})});
   for (const auto& layout : layouts) {
     const bool single = layout.partition->ranks() == 1;
     const Communicator comm = single ? Communicator::self() : world;
@@ -87,7 +97,8 @@ TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
     std::int64_t wrong_lists = 0, wrong_owner = 0, listed = 0, expected = 0;
     std::set<std::int64_t> ghost_gids;
     for (std::size_t g = p.owned; g < p.size(); ++g) ghost_gids.insert(p.gid[g]);
-    const std::int64_t duplicate_ghosts = static_cast<std::int64_t>(p.size() - p.owned - ghost_gids.size());
+    const std::int64_t duplicate_ghosts =
+        static_cast<std::int64_t>(p.size() - p.owned - ghost_gids.size());
     std::int64_t ghost_also_owned = 0;
     for (std::size_t i = 0; i < p.owned; ++i) {
       ghost_also_owned += ghost_gids.count(p.gid[i]);
@@ -99,19 +110,23 @@ TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
         const double cut = p.radius[i] + all.radius[j] + skin;
         if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < cut * cut) brute.push_back(all.gid[j]);
       }
-      for (std::size_t k = list.begin(i); k < list.end(i); ++k) mine.push_back(p.gid[list.partner(k)]);
+      for (std::size_t k = list.begin(i); k < list.end(i); ++k)
+        mine.push_back(p.gid[list.partner(k)]);
       std::sort(brute.begin(), brute.end());
       wrong_lists += mine != brute;  // the list is already in gid order
-      listed += static_cast<std::int64_t>(mine.size()), expected += static_cast<std::int64_t>(brute.size());
+      listed += static_cast<std::int64_t>(mine.size()),
+          expected += static_cast<std::int64_t>(brute.size());
     }
     SCOPED_TRACE(layout.name);
-    EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), (single ? 2 : 1) * static_cast<std::int64_t>(all.size()));
+    EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)),
+              (single ? 2 : 1) * static_cast<std::int64_t>(all.size()));
     EXPECT_EQ(world.sum(wrong_owner), 0);
     EXPECT_EQ(world.sum(wrong_lists), 0);
     EXPECT_EQ(world.sum(duplicate_ghosts), 0);
     EXPECT_EQ(world.sum(ghost_also_owned), 0);
     EXPECT_EQ(world.sum(listed), world.sum(expected));
-    if (!single) EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
+    if (!single)
+      EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
   }
 }
 
@@ -124,10 +139,15 @@ TEST(Decomposition, GhostRefreshCopiesTheOwnersCurrentValues) {
     cell.length = {dense_binary().box, dense_binary().box, dense_binary().box};
     decomposition::MpiDomain domain(world, layout.partition);
     domain.redistribute(p, cell, 1.5 + 0.3);
-    // New owned values, a function of the gid; after one refresh every ghost must hold its owner's bits.
-    const auto moved = [](std::int64_t gid, int a) { return 1e-3 * std::sin(1.0 + 0.37 * static_cast<double>(gid) + a); };
+    // New owned values, a function of the gid; after one refresh every ghost must hold its owner's
+    // bits.
+    const auto moved = [](std::int64_t gid, int a) {
+      return 1e-3 * std::sin(1.0 + 0.37 * static_cast<double>(gid) + a);
+    };
     for (std::size_t i = 0; i < p.owned; ++i)
-      for (int a = 0; a < 3; ++a) p.s[i][a] = PeriodicCell::wrap(p.s[i][a] + moved(p.gid[i], a)), p.u[i][a] = moved(p.gid[i], a + 3);
+      for (int a = 0; a < 3; ++a)
+        p.s[i][a] = PeriodicCell::wrap(p.s[i][a] + moved(p.gid[i], a)),
+        p.u[i][a] = moved(p.gid[i], a + 3);
     std::vector<double> mine;  // gid, s, u of each owned grain, gathered on every rank
     for (std::size_t i = 0; i < p.owned; ++i) {
       mine.push_back(static_cast<double>(p.gid[i]));
@@ -142,7 +162,8 @@ TEST(Decomposition, GhostRefreshCopiesTheOwnersCurrentValues) {
     std::int64_t wrong = 0;
     for (std::size_t g = p.owned; g < p.size(); ++g) {
       const std::size_t k = at.at(p.gid[g]);
-      wrong += differ(&p.s[g], &all[k + 1], sizeof(Vec3)) + differ(&p.u[g], &all[k + 4], sizeof(Vec3));
+      wrong +=
+          differ(&p.s[g], &all[k + 1], sizeof(Vec3)) + differ(&p.u[g], &all[k + 4], sizeof(Vec3));
     }
     EXPECT_EQ(world.sum(wrong), 0);
     EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
@@ -152,7 +173,8 @@ TEST(Decomposition, GhostRefreshCopiesTheOwnersCurrentValues) {
 TEST(Decomposition, ForcesAndSumsAreBitwiseTheSameOnOneAndTwoRanks) {
   const auto world = Communicator::world();
   const ContactLaw law{ContactModel::linear, 1e4, 1.0};
-  // Reference: the whole configuration in one process, compressed 1 % (every near pair overlaps) and moving.
+  // Reference: the whole configuration in one process, compressed 1 % (every near pair overlaps)
+  // and moving.
   PeriodicCell ref_cell;
   DemParticles ref = particles_from(dense_binary(), ref_cell);
   for (double& L : ref_cell.length) L *= 0.99;
@@ -174,18 +196,22 @@ TEST(Decomposition, ForcesAndSumsAreBitwiseTheSameOnOneAndTwoRanks) {
     GrainSums sums = compute_contact_forces(p, cell, list, law);
     domain.sum(sums.v);
     std::int64_t different = 0;
-    for (std::size_t i = 0; i < p.owned; ++i) different += differ(&p.force[i], &ref_force.at(p.gid[i]), sizeof(Vec3));
+    for (std::size_t i = 0; i < p.owned; ++i)
+      different += differ(&p.force[i], &ref_force.at(p.gid[i]), sizeof(Vec3));
     SCOPED_TRACE(layout.name);
     EXPECT_EQ(world.sum(different), 0) << "grains whose force differs from the one-process force";
-    EXPECT_EQ(world.sum(differ(sums.v.data(), ref_sums.v.data(), sizeof(sums.v))), 0) << "global sums differ";
-    EXPECT_EQ(world.sum(static_cast<std::int64_t>(sums.contacts)), static_cast<std::int64_t>(ref_sums.contacts));
+    EXPECT_EQ(world.sum(differ(sums.v.data(), ref_sums.v.data(), sizeof(sums.v))), 0)
+        << "global sums differ";
+    EXPECT_EQ(world.sum(static_cast<std::int64_t>(sums.contacts)),
+              static_cast<std::int64_t>(ref_sums.contacts));
   }
 }
 
 TEST(Decomposition, ForcesInTwoPartsAroundTheGhostRefreshAreTheSameBitsAndTheFirstReadsNoGhost) {
-  // The dynamics compute the pairs of two owned grains while the ghosts' copies travel (ContactForces): here the
-  // ghosts hold wrong values during that part (shifted, fast: NaN would be invisible, an apart pair's terms are
-  // selected away), so a ghost read there would show in the forces or the sums.
+  // The dynamics compute the pairs of two owned grains while the ghosts' copies travel
+  // (ContactForces): here the ghosts hold wrong values during that part (shifted, fast: NaN would
+  // be invisible, an apart pair's terms are selected away), so a ghost read there would show in the
+  // forces or the sums.
   const auto world = Communicator::world();
   const ContactLaw law{ContactModel::linear, 1e4, 1.0};
   for (const auto& layout : two_rank_layouts()) {
@@ -199,13 +225,16 @@ TEST(Decomposition, ForcesInTwoPartsAroundTheGhostRefreshAreTheSameBitsAndTheFir
     NeighbourList list(0.3, 0.05);
     list.build(p, cell);
     const GrainSums whole = compute_contact_forces(p, cell, list, law);
-    const std::vector<Vec3> whole_force(p.force.begin(), p.force.begin() + static_cast<std::ptrdiff_t>(p.owned));
+    const std::vector<Vec3> whole_force(p.force.begin(),
+                                        p.force.begin() + static_cast<std::ptrdiff_t>(p.owned));
 
     const PairSlots& slots = list.active();
     std::int64_t misplaced = 0;
     for (std::size_t q = 0; q < slots.size(); ++q) {
       const bool a_owned = slots.a[q] < p.owned, b_owned = slots.b[q] < p.owned;
-      misplaced += q < slots.inner ? !(a_owned && b_owned) : q < slots.owned_a ? !(a_owned && !b_owned) : a_owned;
+      misplaced += q < slots.inner     ? !(a_owned && b_owned)
+                   : q < slots.owned_a ? !(a_owned && !b_owned)
+                                       : a_owned;
     }
     for (std::size_t g = p.owned; g < p.size(); ++g)
       for (int a = 0; a < 3; ++a) p.s[g][a] = PeriodicCell::wrap(p.s[g][a] + 1e-4), p.u[g][a] = 1e3;
@@ -216,12 +245,16 @@ TEST(Decomposition, ForcesInTwoPartsAroundTheGhostRefreshAreTheSameBitsAndTheFir
     domain.finish_refresh(p);
     const GrainSums sums = parts.finish();
     std::int64_t different = 0;
-    for (std::size_t i = 0; i < p.owned; ++i) different += differ(&p.force[i], &whole_force[i], sizeof(Vec3));
+    for (std::size_t i = 0; i < p.owned; ++i)
+      different += differ(&p.force[i], &whole_force[i], sizeof(Vec3));
     SCOPED_TRACE(layout.name);
-    EXPECT_EQ(world.sum(misplaced), 0) << "active slots out of their group (inner, ghost b, ghost a)";
+    EXPECT_EQ(world.sum(misplaced), 0)
+        << "active slots out of their group (inner, ghost b, ghost a)";
     EXPECT_GT(world.sum(static_cast<std::int64_t>(slots.inner)), 0);
-    EXPECT_GT(world.sum(static_cast<std::int64_t>(slots.owned_a - slots.inner)), 0) << "no owned–ghost pair";
-    EXPECT_EQ(world.sum(different), 0) << "grains whose force differs from the one-part computation";
+    EXPECT_GT(world.sum(static_cast<std::int64_t>(slots.owned_a - slots.inner)), 0)
+        << "no owned–ghost pair";
+    EXPECT_EQ(world.sum(different), 0)
+        << "grains whose force differs from the one-part computation";
     EXPECT_EQ(world.sum(differ(sums.v.data(), whole.v.data(), sizeof(sums.v))), 0) << "sums differ";
     EXPECT_EQ(sums.contacts, whole.contacts);
     EXPECT_EQ(sums.overflow, whole.overflow);
@@ -266,17 +299,19 @@ TEST(Decomposition, TrajectoryIsBitwiseTheSameOnOneAndTwoRanksAndEveryGrainOwned
     const HardSphereState all = decomposition::gather_state(world, dem);
     if (world.rank() == 0) {
       ASSERT_EQ(all.size(), r.owned);
-      for (std::size_t i = 0; i < all.size(); ++i) ASSERT_EQ(all.id[i], static_cast<std::int64_t>(i));
+      for (std::size_t i = 0; i < all.size(); ++i)
+        ASSERT_EQ(all.id[i], static_cast<std::int64_t>(i));
     }
     EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), static_cast<std::int64_t>(r.owned));
   }
 }
 
 namespace {
-/// Checkpoint / restart at the engine level: 2 ranks run `half` of `steps` steps (a check every 250), save, and the
-/// saved state is continued on 2 ranks (grains all handed to rank 0, as from a file) and on one process; both must
-/// end bitwise on the uninterrupted one-process run — even though the neighbour lists are rebuilt at other moments.
-/// `saved_state` checks that the save caught what the case is about.
+/// Checkpoint / restart at the engine level: 2 ranks run `half` of `steps` steps (a check every
+/// 250), save, and the saved state is continued on 2 ranks (grains all handed to rank 0, as from a
+/// file) and on one process; both must end bitwise on the uninterrupted one-process run — even
+/// though the neighbour lists are rebuilt at other moments. `saved_state` checks that the save
+/// caught what the case is about.
 void expect_snapshot_continues_bitwise(const DemOptions& options, int steps, int half,
                                        const std::function<void(const DemSnapshot&)>& saved_state) {
   const auto world = Communicator::world();
@@ -297,7 +332,8 @@ void expect_snapshot_continues_bitwise(const DemOptions& options, int steps, int
       different += differ(&p.s[i], &r.s[j], sizeof(Vec3)) + differ(&p.u[i], &r.u[j], sizeof(Vec3)) +
                    differ(&p.force[i], &r.force[j], sizeof(Vec3));
     }
-    return different + differ(dem.cell().length.data(), reference.cell().length.data(), sizeof(Vec3)) +
+    return different +
+           differ(dem.cell().length.data(), reference.cell().length.data(), sizeof(Vec3)) +
            differ(dem.cell().strain_rate.data(), reference.cell().strain_rate.data(), sizeof(Vec3));
   };
 
@@ -320,7 +356,8 @@ void expect_snapshot_continues_bitwise(const DemOptions& options, int steps, int
 
   DemSnapshot on_rank0 = whole;
   if (world.rank() != 0) on_rank0.grains.clear();
-  decomposition::MpiDomain domain2(world, std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1}));
+  decomposition::MpiDomain domain2(
+      world, std::make_shared<decomposition::RankGrid>(std::array<int, 3>{2, 1, 1}));
   DemSystem again(on_rank0, options, domain2);
   for (int k = half; k < steps; ++k) {
     again.step();
@@ -349,8 +386,8 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
   DemOptions options;
   options.initial_velocity_scale = 0.5;
   options.max_strain_rate = 0.05;
-  // The settling drag switches on at the check of step 250 (a drift window of 0.1 τ, any drift accepted), before the
-  // save: the restored systems must know it is on.
+  // The settling drag switches on at the check of step 250 (a drift window of 0.1 τ, any drift
+  // accepted), before the save: the restored systems must know it is on.
   options.settle_damping = 0.5, options.phi_drift_window = 0.1, options.settle_drift = 1.0;
   expect_snapshot_continues_bitwise(options, 2000, 1100, [](const DemSnapshot& saved) {
     ASSERT_GT(saved.settled_since, 0.0) << "the save came before the drag switched on";
@@ -358,17 +395,20 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
 }
 
 TEST(Decomposition, ASnapshotTakenOnAStiffnessRampContinuesBitwise) {
-  // Stiffness continuation κ/100 → κ/10 → κ with criteria that always hold (the stages follow each other at the
-  // checks of steps 250 and 750) and 2 τ ramps: the save at step 1100 falls on the ramp to κ, where κ and dt change
-  // every step — a restart must recompute them from the clock alone.
+  // Stiffness continuation κ/100 → κ/10 → κ with criteria that always hold (the stages follow each
+  // other at the checks of steps 250 and 750) and 2 τ ramps: the save at step 1100 falls on the
+  // ramp to κ, where κ and dt change every step — a restart must recompute them from the clock
+  // alone.
   DemOptions options;
   options.initial_velocity_scale = 0.5;
   options.max_strain_rate = 0.05;
-  options.force_tolerance = options.stress_tolerance = options.kinetic_tolerance = options.phi_drift_tolerance = 1e9;
+  options.force_tolerance = options.stress_tolerance = options.kinetic_tolerance =
+      options.phi_drift_tolerance = 1e9;
   options.phi_drift_window = 0.1;
   options.continuation_start = options.law.level() / 100.0, options.continuation_ramp = 2.0;
   expect_snapshot_continues_bitwise(options, 2000, 1100, [&](const DemSnapshot& saved) {
     ASSERT_EQ(saved.stages.size(), 3u) << "the save came before the last stage began";
-    ASSERT_LT(saved.time, saved.stages.back().time + options.continuation_ramp) << "the save came after the ramp";
+    ASSERT_LT(saved.time, saved.stages.back().time + options.continuation_ramp)
+        << "the save came after the ramp";
   });
 }

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Contact-network statistics on exactly 2 ranks against one process:
-//  - rattlers of a diluted FCC lattice (cascades of removals, some across the rank boundary) are the same grains;
-//  - every statistic of a dense binary state is the same, bitwise (counts, force moments, tensors, histogram).
+//  - rattlers of a diluted FCC lattice (cascades of removals, some across the rank boundary) are
+//  the same grains;
+//  - every statistic of a dense binary state is the same, bitwise (counts, force moments, tensors,
+//  histogram).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -23,9 +25,10 @@ using namespace phistar::engine::dem;
 using decomposition::Communicator;
 
 namespace {
-/// The state in a cell shrunk by `squeeze`, on rank 0 of `comm` only (the others get nothing), distributed.
-DemParticles distributed(const HardSphereState& s, double squeeze, PeriodicCell& cell, decomposition::MpiDomain& domain,
-                         NeighbourList& list, double reach) {
+/// The state in a cell shrunk by `squeeze`, on rank 0 of `comm` only (the others get nothing),
+/// distributed.
+DemParticles distributed(const HardSphereState& s, double squeeze, PeriodicCell& cell,
+                         decomposition::MpiDomain& domain, NeighbourList& list, double reach) {
   DemParticles p = particles_from(domain.rank() == 0 ? s : HardSphereState{}, cell);
   cell.length = {s.box * squeeze, s.box * squeeze, s.box * squeeze};
   domain.redistribute(p, cell, reach);
@@ -47,7 +50,8 @@ TEST(StatisticsMpi, RattlerCascadesAcrossTheRankBoundary) {
   SerialDomain serial;
   const ContactNetwork ref_net = find_contact_network(ref, ref_cell, ref_list, serial);
   std::map<std::int64_t, int> ref_rattler;
-  std::int64_t crossing = 0;  // rattlers with ≥ 4 contacts of their own, next to a rattler owned by the other rank
+  std::int64_t crossing =
+      0;  // rattlers with ≥ 4 contacts of their own, next to a rattler owned by the other rank
   for (std::size_t i = 0; i < ref.owned; ++i) {
     ref_rattler[ref.gid[i]] = ref_net.rattler[i];
     if (!ref_net.rattler[i] || ref_net.end(i) - ref_net.begin(i) < 4) continue;
@@ -76,7 +80,8 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
   spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
   const HardSphereState s = run_seeding(spec).state;
   const ContactLaw law;
-  auto one = [&](std::shared_ptr<const decomposition::Partition> partition, const Communicator& comm) {
+  auto one = [&](std::shared_ptr<const decomposition::Partition> partition,
+                 const Communicator& comm) {
     decomposition::MpiDomain domain(comm, partition);
     PeriodicCell cell;
     NeighbourList list(0.3);
@@ -86,7 +91,8 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     st.g_largest = pair_correlation(p, cell, 1, domain);
     return st;
   };
-  const NetworkStatistics ref = one(std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1}), Communicator::self());
+  const NetworkStatistics ref = one(
+      std::make_shared<decomposition::RankGrid>(std::array<int, 3>{1, 1, 1}), Communicator::self());
   for (const auto& dims : {std::array<int, 3>{2, 1, 1}, std::array<int, 3>{1, 1, 2}}) {
     const NetworkStatistics st = one(std::make_shared<decomposition::RankGrid>(dims), world);
     EXPECT_EQ(st.grains, ref.grains);

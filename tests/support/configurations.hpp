@@ -10,11 +10,12 @@
 
 namespace phistar::testing {
 
-/// FCC of 864 unit spheres at contact with 45 % of the grains deleted at random (seed 5): degrees 0–12 once the
-/// cell is shrunk a little, so rattler removal cascades. The same on every rank.
+/// FCC of 864 unit spheres at contact with 45 % of the grains deleted at random (seed 5): degrees
+/// 0–12 once the cell is shrunk a little, so rattler removal cascades. The same on every rank.
 inline engine::HardSphereState diluted_fcc() {
   using namespace engine;
-  const HardSphereState fcc = place_fcc(binary_composition(864, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
+  const HardSphereState fcc =
+      place_fcc(binary_composition(864, 3.0, 0.0), std::numbers::pi / (3.0 * std::numbers::sqrt2));
   HardSphereState out;
   out.box = fcc.box;
   std::mt19937_64 rng(5);

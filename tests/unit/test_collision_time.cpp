@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Analytic contact times of the event-driven stage (collision_time.hpp), and the branch-free form's bits equal to
-// the branching one's over every case.
+// Analytic contact times of the event-driven stage (collision_time.hpp), and the branch-free form's
+// bits equal to the branching one's over every case.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,11 +67,12 @@ TEST(CollisionTime, OverlappedOpeningPairSeparates) {
 }
 
 TEST(CollisionTime, TangentialSlideIsCaughtByGrowth) {
-  // r = (1,0,0), v = (0,1,0): |r+vt|² = 1 + t²; σ = 1 + a t with a = 0.5: (1+0.5t)² = 1 + t + 0.25t² → B = −0.5 < 0:
-  // touching and closing in the growing frame, so it collides now.
+  // r = (1,0,0), v = (0,1,0): |r+vt|² = 1 + t²; σ = 1 + a t with a = 0.5: (1+0.5t)² = 1 + t +
+  // 0.25t² → B = −0.5 < 0: touching and closing in the growing frame, so it collides now.
   const double r[3] = {1, 0, 0}, v[3] = {0, 1, 0};
   EXPECT_EQ(ct(r, v, 1.0, 0.5), 0.0);
-  // Slightly separated: C > 0, the positive root of (0.75)t² − t + (r² − 1) = 0 (A = 1 − 0.25, B = −0.5).
+  // Slightly separated: C > 0, the positive root of (0.75)t² − t + (r² − 1) = 0 (A = 1 − 0.25, B =
+  // −0.5).
   const double rs[3] = {1.01, 0, 0};
   const double rr = 1.01 * 1.01, A = 0.75, B = -0.5, C = rr - 1.0;
   const double expected = (-B - std::sqrt(B * B - A * C)) / A;
@@ -85,11 +86,13 @@ TEST(CollisionTime, NoCancellationForTinyGap) {
 }
 
 TEST(CollisionTime, BranchFreeFormGivesTheSameBitsInEveryCase) {
-  // Random pairs around contact (overlapped or not, closing or opening, growth faster or slower than the relative
-  // speed, near misses with D < 0), exact zeros, a touching pair and a tiny gap: the predictions must agree to the bit.
+  // Random pairs around contact (overlapped or not, closing or opening, growth faster or slower
+  // than the relative speed, near misses with D < 0), exact zeros, a touching pair and a tiny gap:
+  // the predictions must agree to the bit.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::int64_t cases[5] = {0, 0, 0, 0, 0};  // C ≤ 0, receding, near miss, B < 0 root, B ≥ 0 root (growth)
+  std::int64_t cases[5] = {0, 0, 0, 0,
+                           0};  // C ≤ 0, receding, near miss, B < 0 root, B ≥ 0 root (growth)
   std::int64_t differ = 0;
   auto check = [&](double rv, double rr, double vv, double sigma, double a) {
     const double B = rv - sigma * a, C = rr - sigma * sigma, A = vv - a * a;
@@ -99,7 +102,8 @@ TEST(CollisionTime, BranchFreeFormGivesTheSameBitsInEveryCase) {
     ++cases[C <= 0.0 ? 0 : (B >= 0.0 && A >= 0.0) ? 1 : D < 0.0 ? 2 : B < 0.0 ? 3 : 4];
   };
   for (int k = 0; k < 200000; ++k) {
-    const double r[3] = {1.0 + 0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)}, v[3] = {u(rng), u(rng), u(rng)};
+    const double r[3] = {1.0 + 0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)},
+                 v[3] = {u(rng), u(rng), u(rng)};
     const double sigma = 1.0 + 0.1 * u(rng), a = k % 3 == 0 ? 0.0 : std::abs(u(rng));
     check(dot(r, v), dot(r, r), dot(v, v), sigma, a);
   }

@@ -9,9 +9,14 @@
 using namespace phistar::engine;
 
 TEST(BinaryComposition, PaperTable1) {
-  struct Row { std::int64_t n; double p; std::int64_t n2; };
-  for (const Row& r : {Row{2916, 0.5, 104}, Row{1372, 0.5, 49}, Row{700, 0.5, 25}, Row{2916, 0.7, 232},
-                       Row{1372, 0.7, 109}, Row{704, 0.7, 56}, Row{352, 0.7, 28}, Row{4000, 0.0, 0}}) {
+  struct Row {
+    std::int64_t n;
+    double p;
+    std::int64_t n2;
+  };
+  for (const Row& r :
+       {Row{2916, 0.5, 104}, Row{1372, 0.5, 49}, Row{700, 0.5, 25}, Row{2916, 0.7, 232},
+        Row{1372, 0.7, 109}, Row{704, 0.7, 56}, Row{352, 0.7, 28}, Row{4000, 0.0, 0}}) {
     EXPECT_EQ(binary_large_count(r.n, 3.0, r.p), r.n2) << "N=" << r.n << " p=" << r.p;
     const Composition c = binary_composition(r.n, 3.0, r.p);
     EXPECT_EQ(c.total(), r.n);

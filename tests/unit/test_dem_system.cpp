@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Serial DEM compaction: an FCC crystal compressed by the pressure controller must land on the analytic
-// equilibrium — every contact carrying f = P (d − h)² / (2√2) and Φ = π/(3√2) · (d / (d − h))³ with h the
-// overlap of that force (linear: h = f/k_n; Hertz: f = (Ẽ/3) √d h^{3/2}).
+// Serial DEM compaction: an FCC crystal compressed by the pressure controller must land on the
+// analytic equilibrium — every contact carrying f = P (d − h)² / (2√2) and Φ = π/(3√2) · (d / (d −
+// h))³ with h the overlap of that force (linear: h = f/k_n; Hertz: f = (Ẽ/3) √d h^{3/2}).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,24 +22,28 @@ double fcc_overlap(const ContactLaw& law) {
   double h = 0.0;
   for (int k = 0; k < 100; ++k) {
     const double f = (1.0 - h) * (1.0 - h) / (2.0 * std::numbers::sqrt2);
-    h = law.model == ContactModel::linear ? f / law.stiffness : std::pow(3.0 * f / law.stiffness, 2.0 / 3.0);
+    h = law.model == ContactModel::linear ? f / law.stiffness
+                                          : std::pow(3.0 * f / law.stiffness, 2.0 / 3.0);
   }
   return h;
 }
 }  // namespace
 
 TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
-  for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
+  for (const ContactLaw& law :
+       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
     HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
     DemOptions options;
     options.law = law;
     DemSystem dem(fcc, options);
     const EquilibriumCheck c = dem.run_to_equilibrium(200000);
-    ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force " << c.max_force;
+    ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force "
+                                << c.max_force;
     EXPECT_EQ(c.rattlers, 0u);
     EXPECT_EQ(c.contacts, 6u * 108u);  // z = 12
     const double h = fcc_overlap(law);
-    const double phi = std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
+    const double phi =
+        std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
     EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
   }
@@ -47,8 +51,10 @@ TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
 
 TEST(DemSystem, AStiffnessContinuationEndsOnTheAnalyticEquilibriumOfTheFinalStiffness) {
   // Stages κ/100 → κ/10 → κ: each begins once the previous one met every criterion, κ ramps over
-  // continuation_ramp, and the run ends on the FCC oracle of the law's own stiffness, at its time step.
-  for (const ContactLaw& law : {ContactLaw{ContactModel::linear, 1e5, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
+  // continuation_ramp, and the run ends on the FCC oracle of the law's own stiffness, at its time
+  // step.
+  for (const ContactLaw& law :
+       {ContactLaw{ContactModel::linear, 1e5, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
     HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
     DemOptions options;
     options.law = law;
@@ -57,28 +63,32 @@ TEST(DemSystem, AStiffnessContinuationEndsOnTheAnalyticEquilibriumOfTheFinalStif
     DemSystem dem(fcc, options);
     const double dt_first = dem.time_step();
     const EquilibriumCheck c = dem.run_to_equilibrium(400000);
-    ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force " << c.max_force;
+    ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force "
+                                << c.max_force;
     const auto& stages = dem.stiffness_stages();
     ASSERT_EQ(stages.size(), 3u);
     EXPECT_NEAR(stages[0].level, level / 100.0, 1e-9 * level);
     EXPECT_NEAR(stages[1].level, level / 10.0, 1e-9 * level);
     EXPECT_EQ(stages[2].level, level);
     EXPECT_GT(stages[1].time, options.phi_drift_window);  // a full drift window at the first stage
-    EXPECT_GT(stages[2].time, stages[1].time + options.continuation_ramp + options.phi_drift_window);
+    EXPECT_GT(stages[2].time,
+              stages[1].time + options.continuation_ramp + options.phi_drift_window);
     EXPECT_EQ(dem.contact_law().stiffness, law.stiffness);
     EXPECT_EQ(dem.time_step(), time_step(options));
     EXPECT_NEAR(dt_first / dem.time_step(), 10.0, 1e-9);  // dt ∝ κ^{-1/2} for both laws (time_step)
     EXPECT_EQ(c.contacts, 6u * 108u);
     const double h = fcc_overlap(law);
-    const double phi = std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
+    const double phi =
+        std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
     EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
   }
 }
 
 TEST(DemSystem, ANonFiniteStateStopsTheRun) {
-  // A NaN must not be summed silently into the controller's stress: the exact sums refuse it, whether it is in the
-  // seed or appears during the run (here: put into a saved state, which is restored without recomputing forces).
+  // A NaN must not be summed silently into the controller's stress: the exact sums refuse it,
+  // whether it is in the seed or appears during the run (here: put into a saved state, which is
+  // restored without recomputing forces).
   HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
   DemOptions options;
   options.initial_velocity_scale = 1.0;
@@ -122,9 +132,9 @@ TEST(DemSystem, AnExplodingOverlapStopsTheRunNamingThePair) {
 }
 
 TEST(DemSystem, TheControllerDoesNotChatterWhenTheDashpotsOutweighTheSprings) {
-  // With τ_c below the contacts' c/k (here 0.005 τ against 2√(m_eff/k) = 0.014 τ), an explicit controller has loop
-  // gain −Γ/(C τ_c) ≈ −3 and the strain rate flips between its caps every step; treating the dashpots' response
-  // implicitly keeps the FCC oracle reachable.
+  // With τ_c below the contacts' c/k (here 0.005 τ against 2√(m_eff/k) = 0.014 τ), an explicit
+  // controller has loop gain −Γ/(C τ_c) ≈ −3 and the strain rate flips between its caps every step;
+  // treating the dashpots' response implicitly keeps the FCC oracle reachable.
   HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
   DemOptions options;
   options.relaxation_time = 0.005;
@@ -132,20 +142,25 @@ TEST(DemSystem, TheControllerDoesNotChatterWhenTheDashpotsOutweighTheSprings) {
   const EquilibriumCheck c = dem.run_to_equilibrium(200000);
   ASSERT_TRUE(c.equilibrated) << "stress error " << c.stress_error << ", max force " << c.max_force;
   const double h = fcc_overlap(options.law);
-  EXPECT_NEAR(dem.packing_fraction(), std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3), 1e-4 * h);
+  EXPECT_NEAR(dem.packing_fraction(),
+              std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3),
+              1e-4 * h);
 }
 
 namespace {
-/// Conventional cubic-cell edges (a_x, a_y = a_z) of an FCC crystal of linear contacts (k_n = k, d = 1) under the
-/// stresses (σ_x, σ_y, σ_y): the crystal deforms affinely (each grain's forces cancel by symmetry); the contacts
-/// along (±1, ±1, 0) and (±1, 0, ±1) have length ½√(a_x² + a_y²), those along (0, ±1, ±1) a_y/√2, and with 4
-/// grains per cubic cell σ_aa = (4 / a_x a_y²) Σ over a grain's 6 pairs f |l| n_a². Newton's method from the cube.
+/// Conventional cubic-cell edges (a_x, a_y = a_z) of an FCC crystal of linear contacts (k_n = k, d
+/// = 1) under the stresses (σ_x, σ_y, σ_y): the crystal deforms affinely (each grain's forces
+/// cancel by symmetry); the contacts along (±1, ±1, 0) and (±1, 0, ±1) have length ½√(a_x² + a_y²),
+/// those along (0, ±1, ±1) a_y/√2, and with 4 grains per cubic cell σ_aa = (4 / a_x a_y²) Σ over a
+/// grain's 6 pairs f |l| n_a². Newton's method from the cube.
 std::pair<double, double> fcc_edges_under(double k, double sx, double sy) {
   const auto stress = [k](double ax, double ay) {
-    const double l1 = 0.5 * std::hypot(ax, ay), l2 = ay / std::numbers::sqrt2, f1 = k * (1.0 - l1), f2 = k * (1.0 - l2);
+    const double l1 = 0.5 * std::hypot(ax, ay), l2 = ay / std::numbers::sqrt2, f1 = k * (1.0 - l1),
+                 f2 = k * (1.0 - l2);
     const double density = 4.0 / (ax * ay * ay);
-    return std::pair{density * 4.0 * f1 * l1 * (0.5 * ax / l1) * (0.5 * ax / l1),
-                     density * (2.0 * f1 * l1 * (0.5 * ay / l1) * (0.5 * ay / l1) + 2.0 * f2 * l2 * 0.5)};
+    return std::pair{
+        density * 4.0 * f1 * l1 * (0.5 * ax / l1) * (0.5 * ax / l1),
+        density * (2.0 * f1 * l1 * (0.5 * ay / l1) * (0.5 * ay / l1) + 2.0 * f2 * l2 * 0.5)};
   };
   double ax = std::numbers::sqrt2, ay = std::numbers::sqrt2;
   for (int it = 0; it < 50; ++it) {
@@ -162,8 +177,9 @@ std::pair<double, double> fcc_edges_under(double k, double sx, double sy) {
 }  // namespace
 
 TEST(DemSystem, FccUnderAnAxialStressLandsOnTheAffineCrystalWhateverTheShapeControllerTime) {
-  // Per-axis targets (σ1, σ3, σ3): the cell must take the analytic shape, the deviatoric part of the error being
-  // relaxed on its own τ (deviatoric_relaxation_time), here equal to, 10× shorter than and 3× longer than τ_c.
+  // Per-axis targets (σ1, σ3, σ3): the cell must take the analytic shape, the deviatoric part of
+  // the error being relaxed on its own τ (deviatoric_relaxation_time), here equal to, 10× shorter
+  // than and 3× longer than τ_c.
   const auto [ax, ay] = fcc_edges_under(1e4, 1.1, 1.0);
   ASSERT_GT(ay / ax, 1.0 + 1e-6);  // compressed most along x
   for (const double shape : {0.05, 0.005, 0.15}) {
@@ -178,7 +194,8 @@ TEST(DemSystem, FccUnderAnAxialStressLandsOnTheAffineCrystalWhateverTheShapeCont
     const Vec3& L = dem.cell().length;
     EXPECT_NEAR(L[1] / L[0], ay / ax, 1e-7) << "shape τ " << shape;
     EXPECT_NEAR(L[2] / L[0], ay / ax, 1e-7) << "shape τ " << shape;
-    EXPECT_NEAR(dem.packing_fraction(), 2.0 * std::numbers::pi / (3.0 * ax * ay * ay), 1e-8) << "shape τ " << shape;
+    EXPECT_NEAR(dem.packing_fraction(), 2.0 * std::numbers::pi / (3.0 * ax * ay * ay), 1e-8)
+        << "shape τ " << shape;
     EXPECT_NEAR(dem.stress()(0, 0), 1.1, 1.1 * options.stress_tolerance);
     EXPECT_NEAR(dem.stress()(1, 1), 1.0, options.stress_tolerance);
   }
@@ -196,7 +213,8 @@ TEST(DemSystem, TheShapeControllerTimeIsTauCButInAContinuationsStifferStages) {
   EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
   o.law = {ContactModel::linear, 1e5, 1.0};
   EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-15);
-  o.law = {ContactModel::hertz, std::pow(1e4, 1.5), 1.0};  // Hertz at κ0 itself (Ẽ^{2/3} with its round-off)
+  o.law = {ContactModel::hertz, std::pow(1e4, 1.5),
+           1.0};  // Hertz at κ0 itself (Ẽ^{2/3} with its round-off)
   EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
   o.law = {ContactModel::hertz, std::pow(1e5, 1.5), 1.0};
   EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-12);
@@ -205,12 +223,13 @@ TEST(DemSystem, TheShapeControllerTimeIsTauCButInAContinuationsStifferStages) {
 }
 
 TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocitiesAtItsRate) {
-  // A dilute gas in a fixed cell (no contact within the test): Φ is constant, so the drag must switch on at the
-  // first check with a full drift window, and not before; before it the kinetic energy is conserved, after it it
-  // decays as exp(−2γ t).
+  // A dilute gas in a fixed cell (no contact within the test): Φ is constant, so the drag must
+  // switch on at the first check with a full drift window, and not before; before it the kinetic
+  // energy is conserved, after it it decays as exp(−2γ t).
   HardSphereState gas = place_fcc(binary_composition(108, 3.0, 0.0), 0.01);
   for (std::size_t i = 0; i < gas.size(); ++i)  // grains move < 0.4 d in 20 τ, gaps are ≈ 3 d
-    gas.velocity[i] = {0.02 * std::sin(1.0 * i), 0.02 * std::cos(2.0 * i), 0.02 * std::sin(3.0 * i + 1.0)};
+    gas.velocity[i] = {0.02 * std::sin(1.0 * i), 0.02 * std::cos(2.0 * i),
+                       0.02 * std::sin(3.0 * i + 1.0)};
   DemOptions options;
   options.initial_velocity_scale = 1.0;
   options.settle_damping = 0.25;
@@ -220,7 +239,8 @@ TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocit
     const auto& p = dem.particles();
     double e = 0.0;
     for (std::size_t i = 0; i < p.owned; ++i)
-      e += 0.5 * p.mass[i] * (p.u[i][0] * p.u[i][0] + p.u[i][1] * p.u[i][1] + p.u[i][2] * p.u[i][2]);
+      e +=
+          0.5 * p.mass[i] * (p.u[i][0] * p.u[i][0] + p.u[i][1] * p.u[i][1] + p.u[i][2] * p.u[i][2]);
     return e;
   };
   const double e0 = kinetic();
@@ -230,7 +250,8 @@ TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocit
   EXPECT_NEAR(kinetic(), e0, 1e-12 * e0);
   dem.run_until(11.0);
   ASSERT_GE(dem.settled_since(), options.phi_drift_window);
-  EXPECT_LT(dem.settled_since(), options.phi_drift_window + 0.5 + dem.time_step()) << "checks come every 0.5 τ";
+  EXPECT_LT(dem.settled_since(), options.phi_drift_window + 0.5 + dem.time_step())
+      << "checks come every 0.5 τ";
   const double t1 = dem.time(), e1 = kinetic();
   dem.run_until(20.0);
   EXPECT_NEAR(kinetic() / e1, std::exp(-2.0 * options.settle_damping * (dem.time() - t1)), 1e-4);
@@ -238,8 +259,9 @@ TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocit
 }
 
 TEST(DemSystem, TheActiveSkinChangesNoBitOfTheTrajectory) {
-  // A compaction from a seeded binary state, with the force kernel over the whole list (active_skin = skin) and
-  // over pairs within a thin gap, re-sorted often: every grain's position and velocity must be the same bits.
+  // A compaction from a seeded binary state, with the force kernel over the whole list (active_skin
+  // = skin) and over pairs within a thin gap, re-sorted often: every grain's position and velocity
+  // must be the same bits.
   SeedSpec spec;
   spec.composition = binary_composition(300, 3.0, 0.5);
   spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
@@ -249,13 +271,15 @@ TEST(DemSystem, TheActiveSkinChangesNoBitOfTheTrajectory) {
   thin.active_skin = 0.01;
   DemSystem a(seed, whole), b(seed, thin);
   for (int k = 0; k < 8000; ++k) a.step(), b.step();
-  ASSERT_GT(b.neighbours().activations(), b.neighbours().builds() + 10) << "the re-sort was not exercised";
+  ASSERT_GT(b.neighbours().activations(), b.neighbours().builds() + 10)
+      << "the re-sort was not exercised";
   ASSERT_LT(b.neighbours().active().entry.size(), a.neighbours().active().entry.size());
   EXPECT_GT(a.contacts().size(), seed.size());  // touching pairs: a contact network, not a gas
   EXPECT_TRUE(a.particles().s == b.particles().s);
   EXPECT_TRUE(a.particles().u == b.particles().u);
   EXPECT_EQ(a.cell().length, b.cell().length);
-  for (const double bad : {0.0, -0.1, whole.skin + 0.1}) {  // outside (0, skin]: refused, not clamped
+  for (const double bad :
+       {0.0, -0.1, whole.skin + 0.1}) {  // outside (0, skin]: refused, not clamped
     DemOptions o;
     o.active_skin = bad;
     EXPECT_THROW(DemSystem(seed, o), std::invalid_argument) << bad;
@@ -263,14 +287,16 @@ TEST(DemSystem, TheActiveSkinChangesNoBitOfTheTrajectory) {
 }
 
 TEST(DemSystem, HowARunIsSplitChangesNoBitOfTheTrajectory) {
-  // The checks (Φ history, the settling drag's start, the end of the run) sit on a grid of absolute times, so a
-  // run in one call and the same run in calls of odd lengths (progress intervals, restarts) are the same bits.
+  // The checks (Φ history, the settling drag's start, the end of the run) sit on a grid of absolute
+  // times, so a run in one call and the same run in calls of odd lengths (progress intervals,
+  // restarts) are the same bits.
   SeedSpec spec;
   spec.composition = binary_composition(300, 3.0, 0.5);
   spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
   const HardSphereState seed = run_seeding(spec).state;
   DemOptions options;
-  options.phi_drift_window = 2.0, options.settle_drift = 1e-3;  // the drag switches on within the run
+  options.phi_drift_window = 2.0,
+  options.settle_drift = 1e-3;  // the drag switches on within the run
   DemSystem whole(seed, options), split(seed, options);
   whole.check(), split.check();  // step 0, as `phistar run` does
   const EquilibriumCheck a = whole.run_until(30.0);

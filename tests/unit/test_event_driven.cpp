@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Physical oracles of the event-driven stage (PROTOCOL.md §8): conservation in elastic runs, no overlap,
-// Carnahan–Starling pressure, LS ending exactly at Φ1, and more collisions for slower growth.
+// Physical oracles of the event-driven stage (PROTOCOL.md §8): conservation in elastic runs, no
+// overlap, Carnahan–Starling pressure, LS ending exactly at Φ1, and more collisions for slower
+// growth.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,7 +34,8 @@ TEST(ElasticDynamics, ConservesEnergyAndMomentum) {
     md.run_collisions(200000);
     const Vec3 p1 = md.momentum();
     EXPECT_NEAR(md.kinetic_energy() / e0, 1.0, 1e-10) << "p=" << p;
-    for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(p1[k] - p0[k]), 1e-10 * md.momentum_scale()) << "p=" << p;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(std::abs(p1[k] - p0[k]), 1e-10 * md.momentum_scale()) << "p=" << p;
     EXPECT_DOUBLE_EQ(md.packing_fraction(), grow.packing_fraction());
     EXPECT_GE(min_gap(md.state()), -1e-10);
   }
@@ -49,12 +51,16 @@ TEST(ElasticDynamics, CarnahanStarlingAt045) {
   const SeedReport r = run_seeding(spec);
   const double eta = 0.45;
   const double cs = (1 + eta + eta * eta - eta * eta * eta) / std::pow(1 - eta, 3);
-  EXPECT_NEAR(r.reduced_pressure / cs, 1.0, 0.015) << "Z = " << r.reduced_pressure << ", CS = " << cs;
+  EXPECT_NEAR(r.reduced_pressure / cs, 1.0, 0.015)
+      << "Z = " << r.reduced_pressure << ", CS = " << cs;
   EXPECT_GE(min_gap(r.state), -1e-10);
 }
 
 TEST(Growth, EndsExactlyAtPhi1WithoutOverlap) {
-  struct Case { std::int64_t n; double p, phi1, gamma; };
+  struct Case {
+    std::int64_t n;
+    double p, phi1, gamma;
+  };
   for (const Case& c : {Case{700, 0.5, 0.70, 0.004}, Case{500, 0.0, 0.63, 0.02}}) {
     EventDrivenMd md(random_state(c.n, c.p, 0.05, 31), {});
     md.set_growth_rate(c.gamma);
@@ -82,7 +88,8 @@ TEST(Growth, AnyNumberOfSpecies) {
 }
 
 TEST(Growth, JammingBeforePhi1IsReported) {
-  // At γ = 0.01 this sample jams near Φ ≈ 0.698 (Z diverges); 0.70 is out of reach and must not hang.
+  // At γ = 0.01 this sample jams near Φ ≈ 0.698 (Z diverges); 0.70 is out of reach and must not
+  // hang.
   EventDrivenMd md(random_state(700, 0.5, 0.05, 31), {});
   md.set_growth_rate(0.01);
   try {
@@ -117,8 +124,8 @@ TEST(Growth, ThermostatHoldsTemperature) {
 }
 
 TEST(Growth, SkinDoesNotChangeThePhysics) {
-  // The neighbour shells are bookkeeping: two skins must give the same trajectory up to round-off chaos,
-  // i.e. the same number of collisions over a short elastic run from the same state.
+  // The neighbour shells are bookkeeping: two skins must give the same trajectory up to round-off
+  // chaos, i.e. the same number of collisions over a short elastic run from the same state.
   const HardSphereState start = random_state(400, 0.5, 0.3, 61);
   EdmdOptions thin, thick;
   thin.skin = 0.1, thick.skin = 0.6;

@@ -22,7 +22,8 @@ TEST(EventTree, MinimumAfterRandomUpdates) {
     tree.update(i, t[i]);
     const auto it = std::min_element(t.begin(), t.end());
     ASSERT_EQ(tree.top_time(), *it);
-    ASSERT_EQ(tree.top(), static_cast<std::size_t>(it - t.begin()));  // first minimum: the lower index wins ties
+    ASSERT_EQ(tree.top(), static_cast<std::size_t>(
+                              it - t.begin()));  // first minimum: the lower index wins ties
   }
 }
 

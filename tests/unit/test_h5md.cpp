@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Seed files: bit-for-bit round trip, the documented H5MD paths, atomic writes and clear read errors.
+// Seed files: bit-for-bit round trip, the documented H5MD paths, atomic writes and clear read
+// errors.
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
@@ -23,13 +24,16 @@ io::StateFile sample_file() {
   engine::SeedReport r = engine::run_seeding(spec);
   io::StateFile f;
   f.state = r.state;
-  f.observables = {{"packing_fraction", r.packing_fraction}, {"collisions_per_particle", r.collisions_per_particle},
+  f.observables = {{"packing_fraction", r.packing_fraction},
+                   {"collisions_per_particle", r.collisions_per_particle},
                    {"reduced_pressure", r.reduced_pressure}};
   f.job_text = "[job]\nname = \"t\"\n";
   return f;
 }
 
-std::string temp_path(const char* name) { return (fs::temp_directory_path() / (std::to_string(getpid()) + name)).string(); }
+std::string temp_path(const char* name) {
+  return (fs::temp_directory_path() / (std::to_string(getpid()) + name)).string();
+}
 
 bool exists(hid_t file, const char* path) { return H5Lexists(file, path, H5P_DEFAULT) > 0; }
 }  // namespace
@@ -42,8 +46,10 @@ TEST(StateFile, RoundTripIsBitwise) {
   ASSERT_EQ(g.state.size(), f.state.size());
   EXPECT_EQ(std::memcmp(&g.state.box, &f.state.box, sizeof(double)), 0);
   for (std::size_t i = 0; i < f.state.size(); ++i) {
-    EXPECT_EQ(std::memcmp(g.state.position[i].data(), f.state.position[i].data(), 3 * sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(g.state.velocity[i].data(), f.state.velocity[i].data(), 3 * sizeof(double)), 0);
+    EXPECT_EQ(
+        std::memcmp(g.state.position[i].data(), f.state.position[i].data(), 3 * sizeof(double)), 0);
+    EXPECT_EQ(
+        std::memcmp(g.state.velocity[i].data(), f.state.velocity[i].data(), 3 * sizeof(double)), 0);
   }
   EXPECT_EQ(g.state.diameter, f.state.diameter);
   EXPECT_EQ(g.state.species, f.state.species);
@@ -68,7 +74,8 @@ TEST(StateFile, FinalStateExtrasRoundTrip) {
   EXPECT_TRUE(exists(file, "/particles/all/volume_sensitivity"));
   H5Fclose(file);
   f.grain_values["volume_sensitivity"].pop_back();
-  EXPECT_THROW(io::write_state_file(path, f), std::runtime_error);  // one value per grain, or nothing
+  EXPECT_THROW(io::write_state_file(path, f),
+               std::runtime_error);  // one value per grain, or nothing
   std::remove(path.c_str());
 }
 
@@ -77,10 +84,11 @@ TEST(StateFile, H5mdLayout) {
   io::write_state_file(path, sample_file());
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
-  for (const char* p : {"/h5md", "/h5md/creator", "/h5md/author", "/particles/all/box", "/particles/all/box/edges",
-                        "/particles/all/position", "/particles/all/velocity", "/particles/all/diameter",
-                        "/particles/all/species", "/particles/all/id", "/observables/packing_fraction",
-                        "/observables/collisions_per_particle", "/observables/reduced_pressure", "/parameters/job"})
+  for (const char* p :
+       {"/h5md", "/h5md/creator", "/h5md/author", "/particles/all/box", "/particles/all/box/edges",
+        "/particles/all/position", "/particles/all/velocity", "/particles/all/diameter",
+        "/particles/all/species", "/particles/all/id", "/observables/packing_fraction",
+        "/observables/collisions_per_particle", "/observables/reduced_pressure", "/parameters/job"})
     EXPECT_TRUE(exists(file, p)) << p;
   int version[2] = {0, 0};
   const hid_t attr = H5Aopen(H5Gopen2(file, "/h5md", H5P_DEFAULT), "version", H5P_DEFAULT);
@@ -100,7 +108,8 @@ TEST(StateFile, WritesAtomicallyAndRejectsMissingDirectory) {
   const std::string path = temp_path("atomic.h5");
   io::write_state_file(path, sample_file());
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
-    EXPECT_EQ(e.path().string().find(path + ".tmp"), std::string::npos) << "temporary left behind: " << e.path();
+    EXPECT_EQ(e.path().string().find(path + ".tmp"), std::string::npos)
+        << "temporary left behind: " << e.path();
   EXPECT_THROW(io::check_writable("/nonexistent-dir/x.h5"), std::runtime_error);
   EXPECT_NO_THROW(io::check_writable(path));
   std::remove(path.c_str());
@@ -108,7 +117,11 @@ TEST(StateFile, WritesAtomicallyAndRejectsMissingDirectory) {
 
 TEST(StateFile, ReadErrorsNameTheProblem) {
   const std::string path = temp_path("bad.h5");
-  { std::FILE* f = std::fopen(path.c_str(), "w"); std::fputs("not hdf5", f); std::fclose(f); }
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("not hdf5", f);
+    std::fclose(f);
+  }
   try {
     io::read_state_file(path);
     FAIL();

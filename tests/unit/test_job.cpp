@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Strict job validation: every file in tests/data/bad_jobs names the line and message it must produce
-// (first two comment lines); every job shipped in jobs/ parses; the resolved job round-trips.
+// Strict job validation: every file in tests/data/bad_jobs names the line and message it must
+// produce (first two comment lines); every job shipped in jobs/ parses; the resolved job
+// round-trips.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -44,7 +45,8 @@ TEST(JobValidation, EveryMalformedJobGivesItsMessage) {
     } catch (const io::JobError& e) {
       const std::string msg = e.what();
       EXPECT_EQ(msg.rfind(path + ":" + line + ": ", 0), 0u) << msg;
-      EXPECT_NE(msg.find(expect), std::string::npos) << "expected «" << expect << "» in «" << msg << "»";
+      EXPECT_NE(msg.find(expect), std::string::npos)
+          << "expected «" << expect << "» in «" << msg << "»";
       EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line only: " << msg;
     }
     ++checked;
@@ -109,7 +111,8 @@ stress = [1.2, 1, 1]
   EXPECT_EQ(b.dem_options().law.model, engine::dem::ContactModel::hertz);
   EXPECT_DOUBLE_EQ(b.dem_options().law.stiffness, 1e6);  // Ẽ = κ^{3/2}
   EXPECT_EQ(b.dem_options().target_stress[0], 1.2);
-  EXPECT_NE(text.find("deviatoric_relaxation_time = 0.0"), std::string::npos);  // the rule of DemOptions unless set
+  EXPECT_NE(text.find("deviatoric_relaxation_time = 0.0"),
+            std::string::npos);  // the rule of DemOptions unless set
   EXPECT_EQ(io::parse_job(R"([system]
 n = 500
 [placement]
@@ -119,20 +122,30 @@ phi = 0.6
 growth_rate = 0.01
 [dem]
 deviatoric_relaxation_time = 0.02
-)", "shape.toml").dem_options().deviatoric_relaxation_time, 0.02);
+)",
+                          "shape.toml")
+                .dem_options()
+                .deviatoric_relaxation_time,
+            0.02);
 }
 
 TEST(ResolvedJob, AboveKappa1e4TheCompactionStartsWithAContinuationFrom1e4UnlessItIsSetTo0) {
   const auto job = [](const std::string& dem) {
-    return io::parse_job("[system]\nn = 500\n[placement]\nphi = 0.05\n[agitation]\nphi = 0.6\ngrowth_rate = 0.01\n[dem]\n" + dem,
-                         "inline.toml");
+    return io::parse_job(
+        "[system]\nn = 500\n[placement]\nphi = 0.05\n[agitation]\nphi = 0.6\ngrowth_rate = "
+        "0.01\n[dem]\n" +
+            dem,
+        "inline.toml");
   };
   EXPECT_EQ(job("stiffness = 1e5\n").dem_options().continuation_start, 1e4);
-  EXPECT_EQ(job("contact = \"hertz\"\nstiffness = 3e4\n").dem_options().continuation_start, 1e4);  // a level
+  EXPECT_EQ(job("contact = \"hertz\"\nstiffness = 3e4\n").dem_options().continuation_start,
+            1e4);  // a level
   EXPECT_EQ(job("stiffness = 1e4\n").dem_options().continuation_start, 0.0);
   EXPECT_EQ(job("stiffness = 1e3\n").dem_options().continuation_start, 0.0);
-  EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 0\n").dem_options().continuation_start, 0.0);  // direct
-  EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 3e3\n").dem_options().continuation_start, 3e3);
+  EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 0\n").dem_options().continuation_start,
+            0.0);  // direct
+  EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 3e3\n").dem_options().continuation_start,
+            3e3);
   const io::Job resolved = io::parse_job(job("stiffness = 1e5\n").to_toml(), "resolved.toml");
   EXPECT_EQ(resolved.dem_options().continuation_start, 1e4);  // the resolved job says what ran
 }
@@ -162,9 +175,10 @@ growth_rate = 0.05
 
 TEST(Job, EveryPaperJobParsesWithItsSeriesSize) {
   // M of PROTOCOL.md §7 Table 1 for the series written so far.
-  const std::map<std::string, std::int64_t> table1 = {{"A00", 5}, {"A01", 5}, {"C00", 10}, {"C01", 8}, {"B10", 5},
-                                                      {"B11", 5}, {"C10", 10}, {"C11", 10}, {"D10", 20}, {"B20", 5},
-                                                      {"B21", 3}, {"C20", 10}, {"D20", 20}, {"D21", 20}, {"E20", 40}};
+  const std::map<std::string, std::int64_t> table1 = {
+      {"A00", 5}, {"A01", 5},  {"C00", 10}, {"C01", 8},  {"B10", 5},
+      {"B11", 5}, {"C10", 10}, {"C11", 10}, {"D10", 20}, {"B20", 5},
+      {"B21", 3}, {"C20", 10}, {"D20", 20}, {"D21", 20}, {"E20", 40}};
   int files = 0;
   for (const auto& entry : fs::directory_iterator(source_dir() / "jobs/paper")) {
     if (entry.path().extension() != ".toml") continue;
@@ -189,7 +203,8 @@ TEST(Sweep, EverySweepJobExpandsToResolvedSeries) {
     for (const auto& job : jobs) {
       EXPECT_TRUE(job.has_dem) << entry.path();
       EXPECT_EQ(job.system.composition.total(), job.system.n) << entry.path();
-      EXPECT_TRUE(labels.insert(job.sweep_label).second) << entry.path() << ": two series named " << job.sweep_label;
+      EXPECT_TRUE(labels.insert(job.sweep_label).second)
+          << entry.path() << ": two series named " << job.sweep_label;
       EXPECT_EQ(io::parse_job(job.to_toml(), "resolved").to_toml(), job.to_toml()) << entry.path();
     }
     ++files;
@@ -223,8 +238,8 @@ dem.stiffness = [1e4]
 )";
   const auto jobs = io::parse_jobs(text, "sweep.toml");
   ASSERT_EQ(jobs.size(), 6u);
-  const std::vector<std::pair<std::int64_t, double>> expect = {{352, 0.5}, {352, 0.7}, {704, 0.5},
-                                                               {704, 0.7}, {1372, 0.5}, {1372, 0.7}};
+  const std::vector<std::pair<std::int64_t, double>> expect = {
+      {352, 0.5}, {352, 0.7}, {704, 0.5}, {704, 0.7}, {1372, 0.5}, {1372, 0.7}};
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     EXPECT_EQ(jobs[k].system.n, expect[k].first);
     EXPECT_EQ(jobs[k].system.large_fraction, expect[k].second);
@@ -244,8 +259,10 @@ dem.stiffness = [1e4]
 }
 
 TEST(Sweep, KeysSharingALastPartAreLabelledInFull) {
-  const auto jobs = io::parse_jobs(std::string(kSweepBase) + "[sweep]\n\"placement.phi\" = [0.05, 0.1]\n\"agitation.phi\" = [0.6, 0.62]\n",
-                                   "s.toml");
+  const auto jobs = io::parse_jobs(
+      std::string(kSweepBase) +
+          "[sweep]\n\"placement.phi\" = [0.05, 0.1]\n\"agitation.phi\" = [0.6, 0.62]\n",
+      "s.toml");
   ASSERT_EQ(jobs.size(), 4u);
   EXPECT_EQ(jobs[1].sweep_label, "placement.phi=0.05_agitation.phi=0.62");
   EXPECT_EQ(jobs[1].agitation.phi, 0.62);
@@ -261,21 +278,29 @@ TEST(Sweep, BadSweepsNameTheirLine) {
     return std::string("accepted");
   };
   // the base has 13 lines, [sweep] is line 14: the swept key is on line 15
-  EXPECT_NE(error_of("\"system.n\" = 352\n").find("s.toml:15: key 'sweep.system.n' = 352: must be a non-empty list"),
+  EXPECT_NE(error_of("\"system.n\" = 352\n")
+                .find("s.toml:15: key 'sweep.system.n' = 352: must be a non-empty list"),
             std::string::npos);
   EXPECT_NE(error_of("\"system.n\" = []\n").find("must be a non-empty list"), std::string::npos);
   EXPECT_NE(error_of("\"n\" = [352]\n").find("s.toml:15: key 'sweep.n'"), std::string::npos);
-  EXPECT_NE(error_of("\"results.n\" = [352]\n").find("names a key of a job table"), std::string::npos);
+  EXPECT_NE(error_of("\"results.n\" = [352]\n").find("names a key of a job table"),
+            std::string::npos);
   EXPECT_NE(error_of("\"system.n\" = [352, 352]\n").find("lists 352 twice"), std::string::npos);
   EXPECT_NE(error_of("\"system\" = [1]\n").find("names a key of a job table"), std::string::npos);
-  // a value that is invalid for its key is reported by the key's own validation, at the sweep's line
+  // a value that is invalid for its key is reported by the key's own validation, at the sweep's
+  // line
   const std::string range = error_of("\"system.n\" = [352,\n  1]\n");
-  EXPECT_NE(range.find("s.toml:16: key 'system.n' = 1: must be an integer in [2,"), std::string::npos) << range;
-  EXPECT_NE(error_of("\"dem.no_such_key\" = [1]\n").find("s.toml:15: key 'dem.no_such_key' = 1: unknown key"),
+  EXPECT_NE(range.find("s.toml:16: key 'system.n' = 1: must be an integer in [2,"),
+            std::string::npos)
+      << range;
+  EXPECT_NE(error_of("\"dem.no_such_key\" = [1]\n")
+                .find("s.toml:15: key 'dem.no_such_key' = 1: unknown key"),
             std::string::npos);
-  EXPECT_NE(error_of("\"system.n\" = [352]\nsystem.n = [704]\n").find("s.toml:16: key 'sweep.system.n': is swept twice"),
+  EXPECT_NE(error_of("\"system.n\" = [352]\nsystem.n = [704]\n")
+                .find("s.toml:16: key 'sweep.system.n': is swept twice"),
             std::string::npos);
-  EXPECT_NE(error_of("\"job.description\" = [\"a b\", \"a_b\"]\n").find("share the folder description=a_b"),
+  EXPECT_NE(error_of("\"job.description\" = [\"a b\", \"a_b\"]\n")
+                .find("share the folder description=a_b"),
             std::string::npos);
   // a bad value that is not swept keeps its own line (line 13: stiffness)
   try {
@@ -284,13 +309,16 @@ TEST(Sweep, BadSweepsNameTheirLine) {
     io::parse_jobs(text, "s.toml");
     ADD_FAILURE() << "accepted";
   } catch (const io::JobError& e) {
-    EXPECT_NE(std::string(e.what()).find("s.toml:13: key 'dem.stiffness' = -5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("s.toml:13: key 'dem.stiffness' = -5"), std::string::npos)
+        << e.what();
   }
   // a sweep given to a one-series reader
   try {
     io::parse_job(std::string(kSweepBase) + "[sweep]\n\"system.n\" = [352]\n", "s.toml");
     ADD_FAILURE() << "accepted";
   } catch (const io::JobError& e) {
-    EXPECT_NE(std::string(e.what()).find("s.toml:14: key 'sweep': this file is a sweep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("s.toml:14: key 'sweep': this file is a sweep"),
+              std::string::npos)
+        << e.what();
   }
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Placement oracles: FCC has 12 equidistant neighbours; RSA reaches Φ0 without overlap and refuses Φ0 it
-// cannot reach; velocities have zero momentum and kT = 1.
+// Placement oracles: FCC has 12 equidistant neighbours; RSA reaches Φ0 without overlap and refuses
+// Φ0 it cannot reach; velocities have zero momentum and kT = 1.
 #include <gtest/gtest.h>
 
 #include <cmath>

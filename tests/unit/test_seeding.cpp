@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The seeding stage end to end: reproducible per (seed, sample), independent samples, target collisions met,
-// output in the units of PROTOCOL.md §3.
+// The seeding stage end to end: reproducible per (seed, sample), independent samples, target
+// collisions met, output in the units of PROTOCOL.md §3.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,7 +25,8 @@ TEST(Seeding, ReproducibleAndIndependentSamples) {
   SeedSpec spec = small_binary();
   const SeedReport a = run_seeding(spec), b = run_seeding(spec);
   ASSERT_EQ(a.state.size(), b.state.size());
-  for (std::size_t i = 0; i < a.state.size(); ++i) ASSERT_EQ(a.state.position[i], b.state.position[i]);
+  for (std::size_t i = 0; i < a.state.size(); ++i)
+    ASSERT_EQ(a.state.position[i], b.state.position[i]);
   spec.stream = 1;
   const SeedReport c = run_seeding(spec);
   EXPECT_NE(a.state.position[0], c.state.position[0]);
@@ -57,7 +58,8 @@ TEST(Seeding, HitsCollisionTarget) {
 }
 
 TEST(Seeding, GrowthConstantStartsTheSearchWhereItEnded) {
-  // c = γ · target from a finished search as the first guess: its first run is the kept run of that search.
+  // c = γ · target from a finished search as the first guess: its first run is the kept run of that
+  // search.
   SeedSpec spec = small_binary();
   spec.growth_rate = 0.0;
   spec.collisions_per_grain = 300;
@@ -70,7 +72,8 @@ TEST(Seeding, GrowthConstantStartsTheSearchWhereItEnded) {
   EXPECT_EQ(direct.growth_rate, searched.growth_rate);
   EXPECT_EQ(direct.collisions_per_particle, searched.collisions_per_particle);
   ASSERT_EQ(direct.state.size(), searched.state.size());
-  for (std::size_t i = 0; i < direct.state.size(); ++i) ASSERT_EQ(direct.state.position[i], searched.state.position[i]);
+  for (std::size_t i = 0; i < direct.state.size(); ++i)
+    ASSERT_EQ(direct.state.position[i], searched.state.position[i]);
 }
 
 TEST(Seeding, MixingAtFixedPhi) {

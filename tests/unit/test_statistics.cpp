@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Contact-network statistics (PROTOCOL.md §4) against oracles:
-//  - an FCC crystal equilibrated under P: z = 12, no rattler, every force P(d − h)²/(2√2) (width 0), fabric I/3,
-//    stress from the contacts = the controller's stress = P, Σ_l f_kl / P = 12 f / P, N_c − 3(N' − 1) = 3N + 3;
-//  - a compressed binary packing: N1·z12 = N2·z21 exactly, and the z* formula of §4 equals 2 N_c / N';
-//  - a diluted FCC lattice: the rattlers are exactly those of an independent queue-based removal, including
+//  - an FCC crystal equilibrated under P: z = 12, no rattler, every force P(d − h)²/(2√2) (width
+//  0), fabric I/3,
+//    stress from the contacts = the controller's stress = P, Σ_l f_kl / P = 12 f / P, N_c − 3(N' −
+//    1) = 3N + 3;
+//  - a compressed binary packing: N1·z12 = N2·z21 exactly, and the z* formula of §4 equals 2 N_c /
+//  N';
+//  - a diluted FCC lattice: the rattlers are exactly those of an independent queue-based removal,
+//  including
 //    grains that only become rattlers after a neighbour is removed.
 #include <gtest/gtest.h>
 
@@ -35,7 +39,8 @@ TEST(Statistics, FccCrystalUnderPressure) {
   EXPECT_DOUBLE_EQ(st.z(0, 0), 12.0);
   EXPECT_DOUBLE_EQ(st.z_star(), 12.0);
   EXPECT_EQ(st.isostatic_excess(), 3 * 108 + 3);
-  const double h = 1.0 - 1.0 / std::cbrt(dem.packing_fraction() / (std::numbers::pi / (3.0 * std::numbers::sqrt2)));
+  const double h = 1.0 - 1.0 / std::cbrt(dem.packing_fraction() /
+                                         (std::numbers::pi / (3.0 * std::numbers::sqrt2)));
   const double f = (1.0 - h) * (1.0 - h) / (2.0 * std::numbers::sqrt2);
   EXPECT_NEAR(st.force_mean[0], f, 1e-4 * f);
   EXPECT_LT(st.force_width[0], 1e-4);
@@ -51,7 +56,7 @@ TEST(Statistics, FccCrystalUnderPressure) {
   std::int64_t around_one = st.histogram[9] + st.histogram[10], total = 0;
   for (auto c : st.histogram) total += c;
   EXPECT_EQ(total, st.contacts);
-  EXPECT_EQ(around_one, st.contacts);  // every force is the mean
+  EXPECT_EQ(around_one, st.contacts);      // every force is the mean
   EXPECT_NEAR(st.order.q6, 0.5745, 1e-3);  // Steinhardt's FCC value
   EXPECT_EQ(st.order.bonds, 6 * 108);
   EXPECT_EQ(st.order.crystal_like, 108);
@@ -61,7 +66,7 @@ TEST(Statistics, FccCrystalUnderPressure) {
   EXPECT_EQ(g.counts[49], 12 * 108);
   std::int64_t inside = 0;
   for (std::size_t k = 0; k < 70; ++k) inside += g.counts[k];
-  EXPECT_EQ(inside, 12 * 108);  // nothing else below 1.4 d
+  EXPECT_EQ(inside, 12 * 108);       // nothing else below 1.4 d
   EXPECT_EQ(g.counts[70], 6 * 108);  // √2 (1 − h) = 1.41421…: bin 70
 }
 
@@ -93,17 +98,21 @@ TEST(Statistics, BinaryIdentitiesHold) {
   const NetworkStatistics st = network_statistics(p, cell, list, ContactLaw{}, 1.0, domain);
   ASSERT_EQ(st.species, 2);
   ASSERT_GT(st.contacts, 700) << "touching " << st.touching << " rattlers " << st.rattlers_total();
-  EXPECT_EQ(st.contact_ends[0 * 2 + 1], st.contact_ends[1 * 2 + 0]);  // N1 z12 = N2 z21, as integers
+  EXPECT_EQ(st.contact_ends[0 * 2 + 1],
+            st.contact_ends[1 * 2 + 0]);  // N1 z12 = N2 z21, as integers
   EXPECT_NEAR(st.grains[0] * st.z(0, 1), st.grains[1] * st.z(1, 0), 1e-9);
   EXPECT_EQ(st.family[0 * 2 + 1], st.contact_ends[0 * 2 + 1]);
-  EXPECT_EQ(2 * st.contacts, st.contact_ends[0] + st.contact_ends[1] + st.contact_ends[2] + st.contact_ends[3]);
+  EXPECT_EQ(2 * st.contacts,
+            st.contact_ends[0] + st.contact_ends[1] + st.contact_ends[2] + st.contact_ends[3]);
   // PROTOCOL.md §4: z* = [N1 (z11 + z12) + N2 (z21 + z22)] / (N − rattlers).
-  const double formula = (st.grains[0] * (st.z(0, 0) + st.z(0, 1)) + st.grains[1] * (st.z(1, 0) + st.z(1, 1))) /
-                         static_cast<double>(st.grains_total() - st.rattlers_total());
+  const double formula =
+      (st.grains[0] * (st.z(0, 0) + st.z(0, 1)) + st.grains[1] * (st.z(1, 0) + st.z(1, 1))) /
+      static_cast<double>(st.grains_total() - st.rattlers_total());
   EXPECT_NEAR(formula, st.z_star(), 1e-12);
   EXPECT_GE(st.touching, st.contacts);
   for (int f : {0, 1, 3})  // families 11, 12, 22
-    EXPECT_NEAR(st.force_rms[f] * st.force_rms[f], 1.0 + st.force_width[f] * st.force_width[f], 1e-12);
+    EXPECT_NEAR(st.force_rms[f] * st.force_rms[f], 1.0 + st.force_width[f] * st.force_width[f],
+                1e-12);
 }
 
 TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
@@ -129,7 +138,8 @@ TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
     const std::size_t i = queue.back();
     queue.pop_back();
     for (std::size_t k = net.begin(i); k < net.end(i); ++k)
-      if (const auto j = net.partner[k]; !removed[j] && --degree[j] < 4) removed[j] = true, queue.push_back(j);
+      if (const auto j = net.partner[k]; !removed[j] && --degree[j] < 4)
+        removed[j] = true, queue.push_back(j);
   }
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) {
