@@ -23,6 +23,14 @@ if(PHISTAR_ARCH)
   add_compile_options(-march=${PHISTAR_ARCH})
 endif()
 
+# Warnings for every target of the project (tests and benchmarks included); the test command of README.md
+# turns them into errors, so a warning fails CI.
+option(PHISTAR_WERROR "Treat compiler warnings as errors" OFF)
+add_compile_options(-Wall -Wextra -Wshadow)
+if(PHISTAR_WERROR)
+  add_compile_options(-Werror)
+endif()
+
 option(PHISTAR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PHISTAR_BUILD_BENCH "Build the benchmarks in bench/" ON)
 

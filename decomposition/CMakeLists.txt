@@ -4,4 +4,3 @@
 add_library(phistar_decomposition communicator.cpp partition.cpp metis_partition.cpp mpi_domain.cpp gather.cpp gid_blocks.cpp)
 target_include_directories(phistar_decomposition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_decomposition PUBLIC phistar_engine PRIVATE MPI::MPI_CXX METIS::METIS)
-target_compile_options(phistar_decomposition PRIVATE -Wall -Wextra)

@@ -22,7 +22,7 @@ target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)
 # -fopenmp-simd: the `omp simd` loops of the DEM kernels (no OpenMP runtime). -fno-trapping-math: lets the
 # vectoriser convert and select in lanes that a branch would skip; no value changes (no FP traps are used).
-target_compile_options(phistar_engine PRIVATE -Wall -Wextra -Wpedantic -fopenmp-simd -fno-trapping-math)
+target_compile_options(phistar_engine PRIVATE -Wpedantic -fopenmp-simd -fno-trapping-math)
 # The DEM loops in 512-bit vectors where the target has them (GCC's default is 256 even with AVX-512): +4–6 % at
 # N = 2916, −2 % at 35 k on 1 and 2 ranks (RESULTS.md, tenth session). Not for the seeding stage, which it slows by 12 %. The bits are
 # the same either way (lanes round like scalar code).

@@ -125,8 +125,9 @@ TEST(Decomposition, HaloIsCompleteOnTwoRanksAndOne) {
     EXPECT_EQ(world.sum(duplicate_ghosts), 0);
     EXPECT_EQ(world.sum(ghost_also_owned), 0);
     EXPECT_EQ(world.sum(listed), world.sum(expected));
-    if (!single)
+    if (!single) {
       EXPECT_GT(world.sum(static_cast<std::int64_t>(p.size() - p.owned)), 0) << "no ghosts at all";
+    }
   }
 }
 

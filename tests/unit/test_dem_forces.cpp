@@ -78,8 +78,9 @@ TEST(ExactSum, ScaledSumsAreExactIntegersOfTheTruncatedTerms) {
     const SumScales s = SumScales::from(previous);
     for (int e : {s.stress, s.stiffness, s.viscosity}) {
       EXPECT_LT(256.0 * R * std::ldexp(1.0, e), std::ldexp(1.0, kScaledBits)) << R;
-      if (e < kScaledMaxExponent)  // (2⁻⁶⁴ is the finest quantum)
+      if (e < kScaledMaxExponent) {  // (2⁻⁶⁴ is the finest quantum)
         EXPECT_GE(256.0 * R * std::ldexp(1.0, e), std::ldexp(1.0, kScaledBits - 2)) << R;
+      }
     }
   }
   EXPECT_EQ(SumScales::from(GrainSums{}).stress,
@@ -432,8 +433,11 @@ TEST(ContactForces, FccCrystalUnderPressure) {
     const double pressure = 2.0 * std::numbers::sqrt2 * f / ((1.0 - h) * (1.0 - h));
     for (int a = 0; a < 3; ++a) {
       EXPECT_NEAR(stress(a, a) / pressure, 1.0, 1e-9);
-      for (int b = 0; b < 3; ++b)
-        if (a != b) EXPECT_LT(std::abs(stress(a, b)), 1e-9 * pressure);
+      for (int b = 0; b < 3; ++b) {
+        if (a != b) {
+          EXPECT_LT(std::abs(stress(a, b)), 1e-9 * pressure);
+        }
+      }
     }
     double worst = 0.0;
     for (std::size_t i = 0; i < p.owned; ++i)
