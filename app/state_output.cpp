@@ -46,7 +46,7 @@ std::int64_t write_dem_state(const std::string& path, const decomposition::Commu
   f.contact_pairs.clear(), f.contact_force.clear();
   for (const auto& c : contacts)
     f.contact_pairs.push_back({c.a, c.b}), f.contact_force.push_back(c.force);
-  slice.mpi_comm = comm.native();
+  slice.comm = &comm;
   slice.first = comm.rank() == 0;
   slice.first_row = block.first;
   slice.total_rows = total;
@@ -94,7 +94,7 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const decomposition::Commun
 io::FileSlice TrajectoryWriter::slice() const {
   const auto block = decomposition::GidBlock::of(comm_, dem_.grains());
   io::FileSlice s;
-  s.mpi_comm = comm_.native();
+  s.comm = &comm_;
   s.first = comm_.rank() == 0;
   s.first_row = block.first;
   s.total_rows = dem_.grains();

@@ -3,6 +3,8 @@
 
 #include <mpi.h>
 
+#include "mpi_handle.hpp"
+
 #include <climits>
 #include <cstdlib>
 #include <cstring>
@@ -12,8 +14,6 @@
 namespace phistar::decomposition {
 
 namespace {
-MPI_Comm as_comm(void* c) { return reinterpret_cast<MPI_Comm>(c); }
-
 int as_count(std::size_t n) {
   if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("MPI message above 2 GiB");
   return static_cast<int>(n);
@@ -60,50 +60,49 @@ MpiSession::MpiSession(int* argc, char*** argv) {
 
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
+Communicator::Handle::~Handle() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (owned && !finalized) MPI_Comm_free(&comm);
+}
+
 Communicator Communicator::world() {
+  static const auto handle = std::make_shared<const Handle>(MPI_COMM_WORLD, false);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return Communicator(reinterpret_cast<void*>(MPI_COMM_WORLD), rank, size);
+  return Communicator(handle, rank, size);
 }
 
 Communicator Communicator::self() {
-  return Communicator(reinterpret_cast<void*>(MPI_COMM_SELF), 0, 1);
+  static const auto handle = std::make_shared<const Handle>(MPI_COMM_SELF, false);
+  return Communicator(handle, 0, 1);
 }
 
 Communicator Communicator::split(int colour) const {
   MPI_Comm out;
-  MPI_Comm_split(as_comm(comm_), colour, rank_, &out);
+  MPI_Comm_split(handle_->comm, colour, rank_, &out);
   int rank = 0, size = 1;
   MPI_Comm_rank(out, &rank);
   MPI_Comm_size(out, &size);
-  Communicator c(reinterpret_cast<void*>(out), rank, size);
-  c.owned_ = std::shared_ptr<void>(reinterpret_cast<void*>(out), [](void* p) {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (!finalized) {
-      MPI_Comm comm = reinterpret_cast<MPI_Comm>(p);
-      MPI_Comm_free(&comm);
-    }
-  });
-  return c;
+  return Communicator(std::make_shared<const Handle>(out, true), rank, size);
 }
 
-void Communicator::barrier() const { MPI_Barrier(as_comm(comm_)); }
+void Communicator::barrier() const { MPI_Barrier(handle_->comm); }
 
 void Communicator::abort(int code) const {
-  MPI_Abort(as_comm(comm_), code);
+  MPI_Abort(handle_->comm, code);
   std::abort();  // MPI_Abort does not return; this tells the compiler so
 }
 
 void Communicator::broadcast(std::string& text, int root) const {
   std::vector<char> bytes(text.begin(), text.end());
-  broadcast_vector(bytes, MPI_CHAR, 1, root, as_comm(comm_));
+  broadcast_vector(bytes, MPI_CHAR, 1, root, handle_->comm);
   text.assign(bytes.begin(), bytes.end());
 }
 
 void Communicator::broadcast(engine::HardSphereState& s, int root) const {
-  const MPI_Comm c = as_comm(comm_);
+  const MPI_Comm c = handle_->comm;
   MPI_Bcast(&s.box, 1, MPI_DOUBLE, root, c);
   broadcast_vector(s.position, MPI_DOUBLE, 3, root, c);
   broadcast_vector(s.velocity, MPI_DOUBLE, 3, root, c);
@@ -113,22 +112,22 @@ void Communicator::broadcast(engine::HardSphereState& s, int root) const {
 }
 
 void Communicator::broadcast(std::span<double> values, int root) const {
-  MPI_Bcast(values.data(), as_count(values.size()), MPI_DOUBLE, root, as_comm(comm_));
+  MPI_Bcast(values.data(), as_count(values.size()), MPI_DOUBLE, root, handle_->comm);
 }
 
 void Communicator::broadcast(std::span<std::int32_t> values, int root) const {
-  MPI_Bcast(values.data(), as_count(values.size()), MPI_INT32_T, root, as_comm(comm_));
+  MPI_Bcast(values.data(), as_count(values.size()), MPI_INT32_T, root, handle_->comm);
 }
 
 std::int64_t Communicator::sum(std::int64_t value) const {
   std::int64_t out = 0;
-  MPI_Allreduce(&value, &out, 1, MPI_INT64_T, MPI_SUM, as_comm(comm_));
+  MPI_Allreduce(&value, &out, 1, MPI_INT64_T, MPI_SUM, handle_->comm);
   return out;
 }
 
 void Communicator::sum(std::span<std::int64_t> values) const {
   MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_INT64_T, MPI_SUM,
-                as_comm(comm_));
+                handle_->comm);
 }
 
 void Communicator::sum(std::span<engine::dem::FixedPoint> values) const {
@@ -148,25 +147,25 @@ void Communicator::sum(std::span<engine::dem::FixedPoint> values) const {
     return o;
   }();
   std::vector<engine::dem::FixedPoint> out(values.size());
-  MPI_Allreduce(values.data(), out.data(), as_count(values.size()), type, op, as_comm(comm_));
+  MPI_Allreduce(values.data(), out.data(), as_count(values.size()), type, op, handle_->comm);
   std::copy(out.begin(), out.end(), values.begin());
 }
 
 double Communicator::max(double value) const {
   double out = value;
-  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, as_comm(comm_));
+  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, handle_->comm);
   return out;
 }
 
 double Communicator::min(double value) const {
   double out = value;
-  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MIN, as_comm(comm_));
+  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MIN, handle_->comm);
   return out;
 }
 
 bool Communicator::any(bool value) const {
   int v = value ? 1 : 0, out = 0;
-  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, as_comm(comm_));
+  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, handle_->comm);
   return out != 0;
 }
 
@@ -175,7 +174,7 @@ std::vector<std::byte> Communicator::exchange(const std::vector<std::byte>& send
                                               std::vector<std::size_t>& recv_offset) const {
   std::vector<int> scount, sdispl, rcount(size_), rdispl(size_);
   counts_of(send_offset, scount, sdispl);
-  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, as_comm(comm_));
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, handle_->comm);
   recv_offset.assign(size_ + 1, 0);
   for (int r = 0; r < size_; ++r)
     recv_offset[r + 1] = recv_offset[r] + static_cast<std::size_t>(rcount[r]);
@@ -192,7 +191,7 @@ void Communicator::exchange(const std::vector<std::byte>& send,
   counts_of(send_offset, scount, sdispl);
   counts_of(recv_offset, rcount, rdispl);
   MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_BYTE, recv.data(), rcount.data(),
-                rdispl.data(), MPI_BYTE, as_comm(comm_));
+                rdispl.data(), MPI_BYTE, handle_->comm);
 }
 
 struct PendingExchange::Requests {
@@ -240,7 +239,7 @@ void Communicator::start_exchange(std::span<const std::byte> send,
   std::vector<MPI_Request>& list = pending.requests().list;
   constexpr int kTag =
       0x5048;  // the messages between two ranks are matched in the order they were started
-  const MPI_Comm c = as_comm(comm_);
+  const MPI_Comm c = handle_->comm;
   // Receives first, so that a message finds its buffer posted.
   for (int r = 0; r < size_; ++r)
     if (const std::size_t n = recv_offset[r + 1] - recv_offset[r]; n > 0) {
@@ -258,33 +257,33 @@ void Communicator::start_exchange(std::span<const std::byte> send,
 void Communicator::start_any(const int& in, int& out, PendingExchange& pending) const {
   std::vector<MPI_Request>& list = pending.requests().list;
   list.emplace_back();
-  MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_LOR, as_comm(comm_), &list.back());
+  MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_LOR, handle_->comm, &list.back());
 }
 
 std::vector<double> Communicator::allgather(const std::vector<double>& mine) const {
   int n = as_count(mine.size());
   std::vector<int> counts(size_), displ(size_);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, as_comm(comm_));
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, handle_->comm);
   std::size_t total = 0;
   for (int r = 0; r < size_; ++r)
     displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
   std::vector<double> out(total);
   MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, out.data(), counts.data(), displ.data(), MPI_DOUBLE,
-                 as_comm(comm_));
+                 handle_->comm);
   return out;
 }
 
 std::vector<std::byte> Communicator::gather(const std::vector<std::byte>& mine, int root) const {
   int n = as_count(mine.size());
   std::vector<int> counts(size_), displ(size_);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, as_comm(comm_));
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, handle_->comm);
   std::size_t total = 0;
   if (rank_ == root)
     for (int r = 0; r < size_; ++r)
       displ[r] = as_count(total), total += static_cast<std::size_t>(counts[r]);
   std::vector<std::byte> out(total);
   MPI_Gatherv(mine.data(), n, MPI_BYTE, out.data(), counts.data(), displ.data(), MPI_BYTE, root,
-              as_comm(comm_));
+              handle_->comm);
   return out;
 }
 

@@ -68,8 +68,10 @@ class Communicator {
   Communicator split(int colour) const;
   int rank() const { return rank_; }
   int size() const { return size_; }
-  /// The MPI_Comm, opaque, for libraries that take one (parallel HDF5's MPI-IO driver in io/).
-  void* native() const { return comm_; }
+  /// The MPI_Comm and its ownership, defined in mpi_handle.hpp (which includes mpi.h) for the code
+  /// that hands the communicator to an MPI library; opaque here.
+  struct Handle;
+  const Handle& handle() const { return *handle_; }
   void barrier() const;
   /// Not collective: ends every process of the job (MPI_Abort), for an error only one rank has
   /// seen.
@@ -115,10 +117,10 @@ class Communicator {
   std::vector<std::byte> gather(const std::vector<std::byte>& mine, int root = 0) const;
 
  private:
-  Communicator(void* comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}
-  void* comm_;  ///< MPI_Comm, kept opaque so that this header does not pull in mpi.h
+  Communicator(std::shared_ptr<const Handle> handle, int rank, int size)
+      : handle_(std::move(handle)), rank_(rank), size_(size) {}
+  std::shared_ptr<const Handle> handle_;
   int rank_, size_;
-  std::shared_ptr<void> owned_;  ///< frees a split communicator with its last copy
 };
 
 }  // namespace phistar::decomposition

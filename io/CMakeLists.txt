@@ -3,4 +3,4 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 add_library(phistar_io job.cpp h5md_file.cpp xdmf.cpp trajectory_file.cpp text_file.cpp)
 target_include_directories(phistar_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(phistar_io PUBLIC phistar_engine PRIVATE tomlplusplus::tomlplusplus HDF5::HDF5 MPI::MPI_C)
+target_link_libraries(phistar_io PUBLIC phistar_engine phistar_decomposition PRIVATE tomlplusplus::tomlplusplus HDF5::HDF5 MPI::MPI_C)

@@ -2,16 +2,17 @@
 #include "h5md_file.hpp"
 
 #include <hdf5.h>
-#include <mpi.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
 #include "hdf5_handle.hpp"
+#include "mpi_handle.hpp"
 #include "version.hpp"
 
 namespace phistar::io {
@@ -261,7 +262,7 @@ void check_writable(const std::string& path, std::uint64_t bytes) {
 
 void write_state_file(const std::string& path, const StateFile& f, const FileSlice* slice) {
   const bool parallel = slice != nullptr;
-  const MPI_Comm comm = parallel ? reinterpret_cast<MPI_Comm>(slice->mpi_comm) : MPI_COMM_NULL;
+  const MPI_Comm comm = parallel ? decomposition::native(*slice->comm) : MPI_COMM_NULL;
   // The temporary name must be the same on every writer.
   const std::string tmp = parallel ? path + ".tmp" : path + ".tmp." + std::to_string(getpid());
   const auto& s = f.state;
@@ -362,12 +363,12 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
   }
   // Every writer has closed the file: the first renames it into place, and no one returns before it
   // is there.
-  int renamed = 1;
+  std::int32_t renamed = 1;
   if (written && t.first && std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     renamed = 0;
   }
-  if (parallel) MPI_Bcast(&renamed, 1, MPI_INT, 0, comm);
+  if (parallel) slice->comm->broadcast(std::span<std::int32_t>(&renamed, 1));
   if (!renamed)
     throw std::runtime_error(path + ": cannot rename the finished temporary file into place");
 }

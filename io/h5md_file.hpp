@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "communicator.hpp"
 #include "hard_sphere_state.hpp"
 
 namespace phistar::io {
@@ -49,9 +50,8 @@ struct StateFile {
 /// observables, parameters, checkpoint group) is the same on every process and written by the
 /// first. Nothing is gathered on one process.
 struct FileSlice {
-  void* mpi_comm =
-      nullptr;  ///< the MPI_Comm of the writers (opaque here, as in decomposition::Communicator)
-  bool first = true;  ///< this process writes the shared part
+  const decomposition::Communicator* comm = nullptr;  ///< the writers (kept alive by the caller)
+  bool first = true;                                  ///< this process writes the shared part
   std::uint64_t first_row = 0, total_rows = 0, first_contact = 0, total_contacts = 0;
 };
 

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "trajectory_file.hpp"
 
-#include <mpi.h>
+#include "mpi_handle.hpp"
 
 #include <algorithm>
 #include <cstdio>
+#include <span>
 
 #include "hdf5_handle.hpp"
 
@@ -20,8 +21,7 @@ struct Access {
   Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list"};
   Handle dxpl{H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create transfer list"};
   explicit Access(const FileSlice& slice) {
-    check(H5Pset_fapl_mpio(fapl, reinterpret_cast<MPI_Comm>(slice.mpi_comm), MPI_INFO_NULL),
-          "use MPI-IO");
+    check(H5Pset_fapl_mpio(fapl, decomposition::native(*slice.comm), MPI_INFO_NULL), "use MPI-IO");
     check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE), "use collective transfers");
   }
 };
@@ -118,9 +118,9 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
     Handle par = group(file, "parameters");
     hdf5::write_string_dataset(par, "job", job_text, t);
   }
-  int renamed = 1;
+  std::int32_t renamed = 1;
   if (slice.first && std::rename(tmp.c_str(), path.c_str()) != 0) renamed = 0;
-  MPI_Bcast(&renamed, 1, MPI_INT, 0, reinterpret_cast<MPI_Comm>(slice.mpi_comm));
+  slice.comm->broadcast(std::span<std::int32_t>(&renamed, 1));
   if (!renamed) throw std::runtime_error(path + ": cannot rename the new trajectory into place");
 }
 
