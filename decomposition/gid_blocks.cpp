@@ -4,8 +4,11 @@
 namespace phistar::decomposition {
 
 GidBlock GidBlock::of(const Communicator& comm, std::uint64_t total) {
-  const auto r = static_cast<std::uint64_t>(comm.rank()),
-             p = static_cast<std::uint64_t>(comm.size());
+  return of_rank(comm.rank(), comm.size(), total);
+}
+
+GidBlock GidBlock::of_rank(int rank, int ranks, std::uint64_t total) {
+  const auto r = static_cast<std::uint64_t>(rank), p = static_cast<std::uint64_t>(ranks);
   GidBlock b;
   b.total = total;
   b.first = total * r / p;

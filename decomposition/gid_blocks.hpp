@@ -16,6 +16,8 @@ namespace phistar::decomposition {
 struct GidBlock {
   std::uint64_t first = 0, count = 0, total = 0;
   static GidBlock of(const Communicator& comm, std::uint64_t total);
+  /// The block of rank `rank` of `ranks` (what of() gives that rank).
+  static GidBlock of_rank(int rank, int ranks, std::uint64_t total);
   /// Rank holding `gid` (gids are 0 … total − 1).
   static int owner(std::int64_t gid, std::uint64_t total, int ranks);
 };

@@ -15,6 +15,7 @@ phistar_serial_test(test_dem_forces SOURCES unit/test_dem_forces.cpp LIBS ${ENGI
 phistar_serial_test(test_dem_system SOURCES unit/test_dem_system.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_statistics SOURCES unit/test_statistics.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_job SOURCES unit/test_job.cpp LIBS phistar_io)
+phistar_serial_test(test_partition SOURCES unit/test_partition.cpp LIBS phistar_decomposition)
 phistar_serial_test(test_h5md SOURCES unit/test_h5md.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
 
 phistar_mpi_test(test_mpi_communicator RANKS 2 SOURCES mpi/test_communicator.cpp mpi/mpi_main.cpp
@@ -23,6 +24,11 @@ phistar_mpi_test(test_mpi_statistics RANKS 2 SOURCES mpi/test_statistics_mpi.cpp
                  LIBS phistar_decomposition)
 phistar_mpi_test(test_mpi_dem_decomposition RANKS 2 SOURCES mpi/test_dem_decomposition.cpp mpi/mpi_main.cpp
                  LIBS phistar_decomposition)
+
+add_test(NAME mpi_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_harness_test.sh
+         $<TARGET_FILE:test_mpi_communicator> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(mpi_harness PROPERTIES LABELS "mpi" TIMEOUT 120 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
 add_test(NAME cli_seed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:phistar>
          ${PROJECT_SOURCE_DIR})
@@ -49,7 +55,10 @@ if(PHISTAR_CLANG_FORMAT)
   add_test(NAME style_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.sh ${PHISTAR_CLANG_FORMAT}
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(style_format PROPERTIES LABELS "style" TIMEOUT 120)
-else()
+endif()
+add_test(NAME style_mpi_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_mpi_tests.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(style_mpi_tests PROPERTIES LABELS "style" TIMEOUT 60)
+if(NOT PHISTAR_CLANG_FORMAT)
   message(WARNING "clang-format not found: the formatting check is skipped (run .ci/install-deps)")
 endif()
 

@@ -7,6 +7,7 @@
 // user set them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -32,20 +33,18 @@ growth_rate = 0.05
 )";
 }
 
-TEST(Communicator, HasTwoRanks) { EXPECT_EQ(decomposition::Communicator::world().size(), 2); }
-
 TEST(Communicator, TransportDefaultsKeepTheUsersValue) {
   const char* name = "OMPI_MCA_btl_vader_eager_limit";
   const char* at_start = std::getenv(name);
-  ASSERT_NE(at_start, nullptr) << "MpiSession sets it before MPI_Init";
-  const std::string kept = at_start;
+  EXPECT_NE(at_start, nullptr) << "MpiSession sets it before MPI_Init";
+  const std::string kept = at_start ? at_start : "";
   setenv(name, "65536", 1);
   decomposition::set_transport_defaults();
   EXPECT_STREQ(std::getenv(name), "65536");  // the user's value wins
   unsetenv(name);
   decomposition::set_transport_defaults();
   EXPECT_STREQ(std::getenv(name), "32768");
-  setenv(name, kept.c_str(), 1);
+  if (at_start) setenv(name, kept.c_str(), 1);
 }
 
 TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
@@ -62,9 +61,9 @@ TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
   // Every rank recomputes the seed locally to compare (the serial stage is deterministic).
   const io::Job job = io::parse_job(text, "broadcast.toml");
   const engine::HardSphereState local = engine::run_seeding(job.seed_spec(0)).state;
-  ASSERT_EQ(state.size(), local.size());
-  std::int64_t mismatches = 0;
-  for (std::size_t i = 0; i < state.size(); ++i)
+  EXPECT_EQ(state.size(), local.size());
+  std::int64_t mismatches = state.size() != local.size();
+  for (std::size_t i = 0; i < std::min(state.size(), local.size()); ++i)
     mismatches +=
         std::memcmp(state.position[i].data(), local.position[i].data(), 3 * sizeof(double)) != 0;
   EXPECT_EQ(comm.sum(mismatches), 0);
@@ -118,4 +117,10 @@ TEST(Communicator, StartedAnyAnswersWhatTheBlockingOneDoesBesideAnExchange) {
     EXPECT_EQ(out != 0, comm.any(mine)) << "pattern " << pattern;
     for (int r = 0; r < ranks; ++r) EXPECT_EQ(recv[offset[r]], static_cast<std::byte>(r + 1));
   }
+}
+
+// Run only by tests/cli/mpi_harness_test.sh (disabled here): a check that fails on rank 1 alone
+// must be printed with its rank and make rank 0 report the test as failed elsewhere.
+TEST(Harness, DISABLED_FailsOnRankOneOnly) {
+  EXPECT_EQ(decomposition::Communicator::world().rank(), 0) << "a deliberate failure on rank 1";
 }

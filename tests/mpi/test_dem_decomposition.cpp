@@ -299,9 +299,11 @@ TEST(Decomposition, TrajectoryIsBitwiseTheSameOnOneAndTwoRanksAndEveryGrainOwned
     // Every global id owned exactly once.
     const HardSphereState all = decomposition::gather_state(world, dem);
     if (world.rank() == 0) {
-      ASSERT_EQ(all.size(), r.owned);
+      EXPECT_EQ(all.size(), r.owned);
+      std::size_t misplaced = 0;
       for (std::size_t i = 0; i < all.size(); ++i)
-        ASSERT_EQ(all.id[i], static_cast<std::int64_t>(i));
+        misplaced += all.id[i] != static_cast<std::int64_t>(i);
+      EXPECT_EQ(misplaced, 0u) << "gathered ids out of gid order";
     }
     EXPECT_EQ(world.sum(static_cast<std::int64_t>(p.owned)), static_cast<std::int64_t>(r.owned));
   }
@@ -391,7 +393,7 @@ TEST(Decomposition, ASnapshotContinuesBitwiseOnTwoRanksAndOnOne) {
   // accepted), before the save: the restored systems must know it is on.
   options.settle_damping = 0.5, options.phi_drift_window = 0.1, options.settle_drift = 1.0;
   expect_snapshot_continues_bitwise(options, 2000, 1100, [](const DemSnapshot& saved) {
-    ASSERT_GT(saved.settled_since, 0.0) << "the save came before the drag switched on";
+    EXPECT_GT(saved.settled_since, 0.0) << "the save came before the drag switched on";
   });
 }
 
@@ -408,8 +410,8 @@ TEST(Decomposition, ASnapshotTakenOnAStiffnessRampContinuesBitwise) {
   options.phi_drift_window = 0.1;
   options.continuation_start = options.law.level() / 100.0, options.continuation_ramp = 2.0;
   expect_snapshot_continues_bitwise(options, 2000, 1100, [&](const DemSnapshot& saved) {
-    ASSERT_EQ(saved.stages.size(), 3u) << "the save came before the last stage began";
-    ASSERT_LT(saved.time, saved.stages.back().time + options.continuation_ramp)
+    EXPECT_EQ(saved.stages.size(), 3u) << "the save came before the last stage began";
+    EXPECT_LT(saved.time, saved.stages.back().time + options.continuation_ramp)
         << "the save came after the ramp";
   });
 }
