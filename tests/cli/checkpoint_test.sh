@@ -52,7 +52,7 @@ same() {  # whole final states and trajectories, bit for bit, but the rank count
     h5diff "$work/$1/sample-0000/trajectory.h5" "$work/$2/sample-0000/trajectory.h5" > /dev/null
 }
 
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log" 2>&1
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log" 2>&1
 check "the uninterrupted 2-rank run ends at the cap (exit 3) and took checkpoints" "[ $? -eq 3 ] && grep -q 'checkpoint  at' '$work/a.log'"
 steps=$(h5dump -d /particles/all/position/step -y -w 0 "$work/a/sample-0000/trajectory.h5" | grep -A1 DATA | tail -1 | tr -d ' ')
 check "the trajectory has a frame every 1500 steps from step 0 (H5MD step dataset)" "[ \"\$(echo '$steps' | cut -d, -f1-3)\" = '0,1500,3000' ]"
@@ -75,7 +75,7 @@ check "with checkpoints off, a sample stopped by the cap keeps none" \
 # the run made with that cap from the start; the same cap again keeps it.
 sed 's/^max_time = 40/max_time = 46/' "$work/job.toml" > "$work/longer.toml"
 cp -r "$work/a" "$work/x"
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/longer.toml" -o "$work/x" > "$work/x.log" 2>&1; rc=$?
+"$mpiexec" -n 2 "$phistar" run "$work/longer.toml" -o "$work/x" > "$work/x.log" 2>&1; rc=$?
 "$phistar" run "$work/longer.toml" -o "$work/l" > "$work/l.log" 2>&1
 check "a larger max_time continues the capped sample from its checkpoint at the cap" \
   "[ $rc -eq 3 ] && grep -q 'stopped at the time cap before (tau 40.0): on to max_time = 46 tau' '$work/x.log' && grep -q 'continuing from checkpoint-' '$work/x.log'"
@@ -92,11 +92,11 @@ cp -r "$work/a" "$work/y"
 check "continued past the cap without a check on the way = one run with that cap, bitwise (the last check restored)" \
   "grep -q 'continuing from checkpoint-' '$work/y.log' && h5diff --exclude-path /parameters/ranks '$(final y)' '$(final n)' > /dev/null && [ \"\$(grep -o '\"criteria\".*' '$work/y/sample-0000/result.json')\" = \"\$(grep -o '\"criteria\".*' '$work/n/sample-0000/result.json')\" ]"
 cp -r "$work/a" "$work/z" && rm "$work/z/sample-0000/result.json"
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/z" > "$work/z.log" 2>&1
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/z" > "$work/z.log" 2>&1
 check "a checkpoint at or past the job's cap is passed over (kept), the one before it used, bitwise" \
   "grep -q 'not before this job.s max_time = 40 tau: kept, not used' '$work/z.log' && grep -q 'continuing from checkpoint-' '$work/z.log' && same a z"
 
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b.log" 2>&1 &
 pid=$!
 for _ in $(seq 1 1200); do  # two checkpoints on the ramp
   [ "$(grep -A100000 '^  stiffness' "$work/b.log" 2> /dev/null | grep -c 'checkpoint  at')" -ge 2 ] && break
@@ -111,7 +111,7 @@ check "the kill landed between checkpoints, before the end" \
   "[ ! -e '$work/b/sample-0000/result.json' ] && [ \$(ls '$work/b/sample-0000/' | grep -c '^checkpoint-.*\.h5\$') -ge 2 ]"
 for c in c d e g; do cp -r "$work/b" "$work/$c"; done
 
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/b" --resume > "$work/b2.log" 2>&1
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/b" --resume > "$work/b2.log" 2>&1
 check "the rerun continues from the latest checkpoint" "grep -q 'continuing from checkpoint-' '$work/b2.log'"
 check "killed + resumed on 2 ranks = uninterrupted, bitwise" "same a b"
 
@@ -120,7 +120,7 @@ check "resumed on 1 rank from the 2-rank checkpoint = uninterrupted, bitwise" "g
 
 latest=$(ls "$work/d/sample-0000/"checkpoint-*.h5 | sort | tail -1)
 truncate -s $(( $(stat -c %s "$latest") * 6 / 10 )) "$latest"
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/d" > "$work/d2.log" 2>&1
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/d" > "$work/d2.log" 2>&1
 check "a truncated checkpoint is reported and the previous one used" \
   "grep -q \"$(basename "$latest"): not usable\" '$work/d2.log' && grep -q 'continuing from checkpoint-' '$work/d2.log'"
 check "resumed from the previous checkpoint = uninterrupted, bitwise" "same a d"

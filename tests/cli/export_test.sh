@@ -27,7 +27,7 @@ progress_interval = 4
 [output]
 trajectory_steps = 2000
 JOB
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/o" > "$work/o.log" 2>&1
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/o" > "$work/o.log" 2>&1
 final="$work/o/sample-0000/final.h5"
 check "the 2-rank run wrote final.h5 and final.xdmf" "[ -s '$final' ] && [ -s '$work/o/sample-0000/final.xdmf' ]"
 check "h5dump reads the whole file" "h5dump '$final' > /dev/null"

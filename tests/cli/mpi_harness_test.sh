@@ -7,13 +7,13 @@ binary=$1
 mpiexec=$2
 source "$(dirname "$0")/lib.sh"
 
-out=$("$mpiexec" -n 1 --oversubscribe "$binary" 2>&1); rc=$?
+out=$("$mpiexec" -n 1 "$binary" 2>&1); rc=$?
 check "1 rank is refused" "[ $rc -ne 0 ]"
 check "with a message naming the rank count" "grep -q 'run on exactly 2 ranks' <<< \"\$out\""
-out=$("$mpiexec" -n 3 --oversubscribe "$binary" 2>&1); rc=$?
+out=$("$mpiexec" -n 3 "$binary" 2>&1); rc=$?
 check "3 ranks are refused" "[ $rc -ne 0 ] && grep -q 'not on 3' <<< \"\$out\""
 
-out=$("$mpiexec" -n 2 --oversubscribe "$binary" --gtest_also_run_disabled_tests \
+out=$("$mpiexec" -n 2 "$binary" --gtest_also_run_disabled_tests \
       --gtest_filter='Harness.*' 2>&1); rc=$?
 check "a failure on rank 1 only fails the run" "[ $rc -ne 0 ]"
 check "it is printed prefixed with its rank" "grep -q '^\[rank 1\] .*test_communicator.cpp:[0-9]*: Failure' <<< \"\$out\""

@@ -33,7 +33,7 @@ write_job "$work/grid.toml" grid
 write_job "$work/metis.toml" metis
 
 run() {  # $1 ranks, $2 job, $3 outdir
-  "$mpiexec" -n "$1" --oversubscribe "$phistar" run "$2" -o "$3" > "$3.log" 2>&1
+  "$mpiexec" -n "$1" "$phistar" run "$2" -o "$3" > "$3.log" 2>&1
   echo $?
 }
 rc=$(run 1 "$work/grid.toml" "$work/r1")
@@ -55,7 +55,7 @@ for case in "2 grid" "3 grid" "4 grid" "3 metis"; do
   check "$1 ranks ($2): result.json records the rank count" "grep -q '\"ranks\": $1' '$work/r$1$2/sample-0000/result.json'"
 done
 "$mpiexec" -n 1 "$phistar" stats "$work/r1/sample-0000/final.h5" -o "$work/s1.json" > /dev/null 2>&1
-"$mpiexec" -n 2 --oversubscribe "$phistar" stats "$work/r1/sample-0000/final.h5" -o "$work/s2.json" > /dev/null 2>&1
+"$mpiexec" -n 2 "$phistar" stats "$work/r1/sample-0000/final.h5" -o "$work/s2.json" > /dev/null 2>&1
 check "stats on 2 ranks writes the same JSON as on 1" "cmp -s '$work/s1.json' '$work/s2.json'"
 check "result.json holds the statistics" "grep -q '\"z_star\"' '$work/r1/sample-0000/result.json' && grep -q '\"F2\"' '$work/r1/sample-0000/result.json'"
 exit $fail

@@ -56,14 +56,14 @@ check "the kill landed inside sample 1" "[ ! -e '$work/b/sample-0001/result.json
 "$phistar" run "$work/job.toml" -o "$work/b" > "$work/b2.log"
 check "the resumed series keeps sample 0 and redoes 1 and 2" "[ \$(grep -c 'finished before' '$work/b2.log') -eq 1 ]"
 check "interrupted + resumed = uninterrupted" "diff <(columns '$work/a/series.csv' | head -4) <(columns '$work/b/series.csv' | head -4)"
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/e" --ranks-per-sample 1 > "$work/e.log" 2>&1
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/e" --ranks-per-sample 1 > "$work/e.log" 2>&1
 check "ensemble mode names its groups" "grep -q '2 groups of 1 rank' '$work/e.log'"
 check "ensemble series = sequential series" "diff <(columns '$work/a/series.csv' | head -4) <(columns '$work/e/series.csv' | head -4)"
 for k in 0 1 2; do
   check "ensemble sample $k bitwise = sequential" \
     "h5diff '$work/a/sample-000$k/final.h5' '$work/e/sample-000$k/final.h5' /particles/all/position /particles/all/position > /dev/null"
 done
-"$mpiexec" -n 2 --oversubscribe "$phistar" run "$work/job.toml" -o "$work/f" --ranks-per-sample 3 2> "$work/err2.txt"; rc=$?
+"$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/f" --ranks-per-sample 3 2> "$work/err2.txt"; rc=$?
 check "--ranks-per-sample that does not divide the ranks exits 2" "[ $rc -eq 2 ] && grep -q 'must divide' '$work/err2.txt'"
 # A sweep: two values of N, each a series in its own folder; the n = 256 series is the plain job's sample 0.
 { sed '/^\[series\]/,$d' "$work/job.toml"; printf '[series]\nsamples = 1\n[sweep]\n"system.n" = [200, 256]\n'; } > "$work/sweep.toml"
