@@ -202,10 +202,10 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
         "  dem         %s contacts, kappa = %g%s, dt = %.3g tau, controller tau_c %g (shape "
         "%.3g%s) tau; %s; "
         "progress every %g tau, cap %g tau\n",
-        options.law.model == engine::dem::ContactModel::hertz ? "Hertz" : "linear",
-        job.dem.stiffness_level, stages.c_str(), dem.time_step(), options.relaxation_time,
-        engine::dem::deviatoric_relaxation_time(options),
-        stages.empty() ? "" : " in the last stage", partition->describe().c_str(), interval, cap);
+        options.law.model() == engine::dem::ContactModel::hertz ? "Hertz" : "linear",
+        options.law.level(), stages.c_str(), dem.time_step(), options.relaxation_time,
+        dem.shape_relaxation_time(options.law.level()), stages.empty() ? "" : " in the last stage",
+        partition->describe().c_str(), interval, cap);
   }
   const auto dem0 = std::chrono::steady_clock::now();
   const double tau0 = dem.time();
@@ -249,15 +249,13 @@ int run_sample(const io::Job& job, const engine::dem::DemOptions& options, const
     settling = dem.settled_since() >= 0.0;
     if (root && dem.stiffness_stages().size() > stages) {
       const auto& now = dem.stiffness_stages().back();
-      engine::dem::DemOptions at = options;
-      at.law.stiffness = at.law.stiffness_at(now.level);
       std::printf(
           "  stiffness   equilibrated at kappa = %g (tau %.1f, %llu steps): kappa ramps to %g over "
           "%g tau, "
           "dt to %.3g tau\n",
           dem.stiffness_stages()[dem.stiffness_stages().size() - 2].level, now.time,
           static_cast<unsigned long long>(now.steps), now.level, options.continuation_ramp,
-          engine::dem::time_step(at));
+          engine::dem::time_step(options.law.at_level(now.level), options.time_step_fraction));
     }
     stages = dem.stiffness_stages().size();
     if (root) {
@@ -564,7 +562,7 @@ int run_series(const io::Job& job, const fs::path& outdir, const decomposition::
           const auto grains = static_cast<std::uint64_t>(job.system.composition.total());
           std::uint64_t bytes = grains * (190 + 3 * 125);
           if (job.output.trajectory_steps > 0) {
-            const double dt = engine::dem::time_step(options);
+            const double dt = engine::dem::time_step(options.law, options.time_step_fraction);
             bytes +=
                 static_cast<std::uint64_t>(24.0 * static_cast<double>(grains) * job.dem.max_time /
                                            dt / static_cast<double>(job.output.trajectory_steps));

@@ -57,7 +57,7 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   if (auto it = f.observables.find("stiffness_level"); root && it != f.observables.end())
     level = it->second;
   comm.broadcast(std::span<double>(&level, 1));
-  if (level > 0.0) options.law.stiffness = options.law.stiffness_at(level);
+  if (level > 0.0) options.law = options.law.at_level(level);
   options.continuation_start = 0.0;
   auto partition = std::make_shared<decomposition::RankGrid>(
       decomposition::RankGrid::dims_for(comm.size(), edges));

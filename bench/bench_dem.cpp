@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     seed = engine::run_seeding(spec).state;
   }
   engine::dem::DemOptions options;
-  options.law.stiffness = kappa;
+  options.law = options.law.at_level(kappa);
   options.skin = skin, options.active_skin = active_skin;
   options.initial_velocity_scale = 0.1;
   auto partition_for =

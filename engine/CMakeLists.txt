@@ -17,6 +17,9 @@ add_library(phistar_engine
   dem/statistics.cpp
   dem/bond_order.cpp
   dem/pair_correlation.cpp
+  dem/stress_controller.cpp
+  dem/stiffness_schedule.cpp
+  dem/equilibrium_criteria.cpp
   dem/dem_system.cpp)
 target_include_directories(phistar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_engine PUBLIC Eigen3::Eigen)

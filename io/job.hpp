@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-/// Job files (TOML): parsing, strict validation and the resolved job.
-/// Every key is checked for type and range, unknown keys and tables are rejected, and inconsistent
-/// combinations are reported against the line of the key that breaks them — always as one JobError
-/// line. Defaults live only in the structs below; the resolved job (all defaults filled) is
-/// rendered back to TOML and stored in every output, so every output names exactly what produced
-/// it.
+/// Job files (TOML): parsing, strict validation and the resolved job. The keys are declared once,
+/// in job_schema.cpp; every key is checked for type and range, unknown keys and tables are
+/// rejected, and inconsistent combinations are reported against the line of the key that breaks
+/// them — always as one JobError line. Defaults live only in the structs below (most of them the
+/// engine's); the resolved job (all defaults filled) is rendered back to TOML and stored in every
+/// output, so every output names exactly what produced it.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "composition.hpp"
-#include "dem/dem_system.hpp"
+#include "dem/dem_options.hpp"
 #include "ls/seeding.hpp"
 
 namespace phistar::io {
@@ -22,10 +22,10 @@ namespace phistar::io {
 struct SystemSection {
   std::int64_t n = 0;       ///< total grains (binary helper); required unless species are listed
   double size_ratio = 3.0;  ///< D/d
-  double large_fraction = 0.0;  ///< p, solid volume fraction of the large grains
-  engine::Composition
-      composition;  ///< resolved species (from the helper or from [[system.species]])
+  double large_fraction = 0.0;      ///< p, solid volume fraction of the large grains
+  engine::Composition composition;  ///< the species (from the helper or [[system.species]])
   bool explicit_species = false;
+  std::optional<std::int64_t> n_large;  ///< N2 as written, checked against the helper's rounding
 };
 
 // Defaults are the engine's (SeedSpec, EdmdOptions): one place for each value.
@@ -40,8 +40,8 @@ struct AgitationSection {
   double phi = 0.0;                   ///< grow: Φ1 (required)
   double growth_rate = 0.0;           ///< grow: γ (0 = chosen from collisions_per_grain)
   double collisions_per_grain = 0.0;  ///< mix: length; grow: target when growth_rate is not given
-  double growth_constant =
-      engine::SeedSpec{}.first_guess_c;  ///< grow with a target: first γ = this / target
+  /// grow with a target: the rate search's first γ = this / target
+  double growth_constant = engine::SeedSpec{}.first_guess_c;
   double target_tolerance = engine::SeedSpec{}.target_tolerance;
   std::int64_t max_iterations = engine::SeedSpec{}.max_iterations;
   double skin = engine::EdmdOptions{}.skin;
@@ -50,12 +50,10 @@ struct AgitationSection {
   double max_reduced_pressure = engine::EdmdOptions{}.max_reduced_pressure;
 };
 
-/// [dem]: the compaction stage. Stiffness is the level κ of PROTOCOL.md §3 for both laws (Hertz: Ẽ
-/// = κ^{3/2} P).
+/// [dem]: the compaction stage; its stiffness is the contact law's level κ (docs/protocol.md §3).
 struct DemSection {
   engine::dem::DemOptions options;  ///< defaults from the engine
-  double stiffness_level = 1e4;     ///< κ
-  double max_time = 2000.0;  ///< τ cap: a run that reaches it is reported as not equilibrated
+  double max_time = 2000.0;         ///< τ cap: a run that reaches it is not equilibrated
   double progress_interval = 10.0;  ///< τ between progress lines
   /// How `phistar run` splits the cell over MPI ranks: "grid" (a 3D rank grid of equal slabs, least
   /// cut area) or "metis" (METIS k-way partition of a block grid weighted by the seeded grains).
@@ -75,12 +73,11 @@ struct SweepValue {
 };
 
 /// [output]: checkpoints of the DEM stage (taken at the first progress line after one is due; 0
-/// turns a trigger off).
+/// turns a trigger off) and the trajectory.
 struct OutputSection {
   double checkpoint_minutes = 10.0;   ///< wall-clock minutes between checkpoints
   std::int64_t checkpoint_steps = 0;  ///< DEM steps between checkpoints
-  std::int64_t trajectory_steps =
-      0;  ///< DEM steps between frames of sample-KKKK/trajectory.h5 (0: no trajectory)
+  std::int64_t trajectory_steps = 0;  ///< DEM steps between trajectory frames (0: none)
 };
 
 struct Job {
@@ -110,6 +107,9 @@ struct Job {
   engine::SeedSpec seed_spec(std::uint64_t sample) const;
   /// The resolved job as TOML text (every key explicit); parsing it gives the same Job.
   std::string to_toml() const;
+  /// The resolved job's keys that change a sample's trajectory (KeySpec::trajectory), as TOML: a
+  /// checkpoint continues under any job of the same identity.
+  std::string restart_identity() const;
 };
 
 /// Parses and validates a job file of one series (a sweep is an error: use load_jobs). Throws

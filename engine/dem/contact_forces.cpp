@@ -174,7 +174,7 @@ void forces(DemParticles& p, const PeriodicCell& cell, const NeighbourList& list
             const ContactLaw& law, const SumScales& scales, PairForces& pair_force, Part part,
             GrainSums& sums, const std::function<void()>& progress) {
   const Vec3 L = cell.length, rate = cell.strain_rate;
-  const double E = law.stiffness, zeta = law.damping_ratio;
+  const double E = law.stiffness(), zeta = law.damping_ratio();
   const PairSlots& slots = list.active();  // the apart pairs left out add ±0 (NeighbourList)
   const std::size_t n_pairs = slots.size();
   if (part != Part::rest) pair_force.resize(n_pairs);
@@ -266,16 +266,16 @@ void dispatch(DemParticles& p, const PeriodicCell& cell, const NeighbourList& li
               const std::function<void()>& progress = {}) {
   // Per-pair scratch, kept between calls (one thread per rank; one step's parts at a time).
   static thread_local PairForces pair_force;
-  if (law.model == ContactModel::linear)
-    law.tensile_viscous ? forces<ContactModel::linear, true>(p, cell, list, law, scales, pair_force,
-                                                             part, sums, progress)
-                        : forces<ContactModel::linear, false>(p, cell, list, law, scales,
-                                                              pair_force, part, sums, progress);
+  if (law.model() == ContactModel::linear)
+    law.tensile_viscous() ? forces<ContactModel::linear, true>(p, cell, list, law, scales,
+                                                               pair_force, part, sums, progress)
+                          : forces<ContactModel::linear, false>(p, cell, list, law, scales,
+                                                                pair_force, part, sums, progress);
   else
-    law.tensile_viscous ? forces<ContactModel::hertz, true>(p, cell, list, law, scales, pair_force,
-                                                            part, sums, progress)
-                        : forces<ContactModel::hertz, false>(p, cell, list, law, scales, pair_force,
-                                                             part, sums, progress);
+    law.tensile_viscous() ? forces<ContactModel::hertz, true>(p, cell, list, law, scales,
+                                                              pair_force, part, sums, progress)
+                          : forces<ContactModel::hertz, false>(p, cell, list, law, scales,
+                                                               pair_force, part, sums, progress);
 }
 
 template <ContactModel Model, bool Tensile>
@@ -287,19 +287,19 @@ double scalar_pair(const DemParticles& p, const PeriodicCell& cell, const Contac
     in.sa[k] = p.s[a][k], in.sb[k] = p.s[b][k], in.ua[k] = p.u[a][k], in.ub[k] = p.u[b][k];
   in.contact = c.contact, in.root_mass = c.root_mass, in.radius = c.radius;
   PairResult out;
-  pair_kernel<Model, Tensile>(in, cell.length, cell.strain_rate, law.stiffness, law.damping_ratio,
-                              out);
+  pair_kernel<Model, Tensile>(in, cell.length, cell.strain_rate, law.stiffness(),
+                              law.damping_ratio(), out);
   return out.f;
 }
 }  // namespace
 
 double pair_force(const DemParticles& p, const PeriodicCell& cell, const ContactLaw& law,
                   std::uint32_t i, std::uint32_t j) {
-  if (law.model == ContactModel::linear)
-    return law.tensile_viscous ? scalar_pair<ContactModel::linear, true>(p, cell, law, i, j)
-                               : scalar_pair<ContactModel::linear, false>(p, cell, law, i, j);
-  return law.tensile_viscous ? scalar_pair<ContactModel::hertz, true>(p, cell, law, i, j)
-                             : scalar_pair<ContactModel::hertz, false>(p, cell, law, i, j);
+  if (law.model() == ContactModel::linear)
+    return law.tensile_viscous() ? scalar_pair<ContactModel::linear, true>(p, cell, law, i, j)
+                                 : scalar_pair<ContactModel::linear, false>(p, cell, law, i, j);
+  return law.tensile_viscous() ? scalar_pair<ContactModel::hertz, true>(p, cell, law, i, j)
+                               : scalar_pair<ContactModel::hertz, false>(p, cell, law, i, j);
 }
 
 GrainSums compute_contact_forces(DemParticles& p, const PeriodicCell& cell,

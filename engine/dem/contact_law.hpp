@@ -19,12 +19,41 @@ namespace phistar::engine::dem {
 
 enum class ContactModel { linear, hertz };
 
-struct ContactLaw {
-  ContactModel model = ContactModel::linear;
-  double stiffness = 1e4;      ///< linear: k_n; Hertz: Ẽ = E/(1 − ν²)
-  double damping_ratio = 1.0;  ///< ζ, fraction of the critical damping of the pair
-  bool tensile_viscous =
-      true;  ///< let the viscous term pull while overlapping (restitution 0 at ζ = 1)
+/// The law and its parameters. The stiffness is given once, as the level κ of the protocol (h/d ~
+/// 1/κ at the stress scale P): the law converts it to its own constant — k_n = κ P d (linear) or Ẽ
+/// = κ^{3/2} P (Hertz) — and nothing else converts between the two.
+class ContactLaw {
+ public:
+  ContactLaw() = default;  ///< linear, κ = 1e4, critical damping, tensile viscous forces
+  ContactLaw(ContactModel model, double level, double damping_ratio = 1.0,
+             bool tensile_viscous = true)
+      : model_(model),
+        level_(level),
+        stiffness_(stiffness_of(model, level)),
+        damping_ratio_(damping_ratio),
+        tensile_viscous_(tensile_viscous) {}
+
+  ContactModel model() const { return model_; }
+  /// The stiffness level κ, as given.
+  double level() const { return level_; }
+  /// The law's constant at that level: k_n (linear) or Ẽ = E/(1 − ν²) (Hertz), in units of P, d.
+  double stiffness() const { return stiffness_; }
+  double damping_ratio() const { return damping_ratio_; }  ///< ζ, fraction of critical damping
+  /// Whether the viscous term may pull while overlapping (restitution 0 at ζ = 1).
+  bool tensile_viscous() const { return tensile_viscous_; }
+
+  /// The same law at another stiffness level (a stage of a stiffness continuation).
+  ContactLaw at_level(double level) const {
+    ContactLaw law = *this;
+    law.level_ = level, law.stiffness_ = stiffness_of(model_, level);
+    return law;
+  }
+  ContactLaw with_model(ContactModel model) const {
+    return ContactLaw(model, level_, damping_ratio_, tensile_viscous_);
+  }
+  ContactLaw with_damping(double damping_ratio, bool tensile_viscous) const {
+    return ContactLaw(model_, level_, damping_ratio, tensile_viscous);
+  }
 
   /// Normal force (positive = repulsive) for overlap h > 0 closing at rate hdot (> 0 when
   /// approaching) of a pair of reduced mass m_eff = root_m² and radius r_eff; `k` receives the
@@ -53,40 +82,48 @@ struct ContactLaw {
   double force(double h, double hdot, double m_eff, double r_eff) const {
     double k, c;
     const double root_m = std::sqrt(m_eff);
-    if (model == ContactModel::linear)
-      return tensile_viscous ? force_of<ContactModel::linear, true>(stiffness, damping_ratio, h,
-                                                                    hdot, root_m, r_eff, k, c)
-                             : force_of<ContactModel::linear, false>(stiffness, damping_ratio, h,
-                                                                     hdot, root_m, r_eff, k, c);
-    return tensile_viscous ? force_of<ContactModel::hertz, true>(stiffness, damping_ratio, h, hdot,
-                                                                 root_m, r_eff, k, c)
-                           : force_of<ContactModel::hertz, false>(stiffness, damping_ratio, h, hdot,
-                                                                  root_m, r_eff, k, c);
-  }
-
-  /// The stiffness level κ of PROTOCOL.md §3 (h/d ~ 1/κ at P = 1): k_n for the linear law, Ẽ^{2/3}
-  /// for Hertz.
-  double level() const {
-    return model == ContactModel::linear ? stiffness : std::cbrt(stiffness * stiffness);
-  }
-  /// The stiffness of this law at level κ.
-  double stiffness_at(double level) const {
-    return model == ContactModel::linear ? level : std::pow(level, 1.5);
+    if (model_ == ContactModel::linear)
+      return tensile_viscous_ ? force_of<ContactModel::linear, true>(stiffness_, damping_ratio_, h,
+                                                                     hdot, root_m, r_eff, k, c)
+                              : force_of<ContactModel::linear, false>(stiffness_, damping_ratio_, h,
+                                                                      hdot, root_m, r_eff, k, c);
+    return tensile_viscous_ ? force_of<ContactModel::hertz, true>(stiffness_, damping_ratio_, h,
+                                                                  hdot, root_m, r_eff, k, c)
+                            : force_of<ContactModel::hertz, false>(stiffness_, damping_ratio_, h,
+                                                                   hdot, root_m, r_eff, k, c);
   }
 
   /// Tangent stiffness df/dh of the elastic part at overlap h.
   double tangent_stiffness(double h, double r_eff) const {
-    return model == ContactModel::linear ? stiffness : stiffness * std::sqrt(r_eff * h);
+    return model_ == ContactModel::linear ? stiffness_ : stiffness_ * std::sqrt(r_eff * h);
   }
 
   /// Duration of an undamped binary collision: π √(m_eff / k_n) for the linear law; for Hertz, at
   /// impact speed v, 3.218 (m_eff² / (K² v))^{1/5} with K = (2/3) Ẽ √R_eff (Hertz's result for f =
   /// K h^{3/2}). The DEM time step is a fraction of the shortest of these (small–small pair).
   double contact_duration(double m_eff, double r_eff, double impact_speed) const {
-    if (model == ContactModel::linear) return std::numbers::pi * std::sqrt(m_eff / stiffness);
-    const double kh = (2.0 / 3.0) * stiffness * std::sqrt(r_eff);  // f = kh h^{3/2}
+    if (model_ == ContactModel::linear) return std::numbers::pi * std::sqrt(m_eff / stiffness_);
+    const double kh = (2.0 / 3.0) * stiffness_ * std::sqrt(r_eff);  // f = kh h^{3/2}
     return 3.2181 * std::pow(m_eff * m_eff / (kh * kh * impact_speed), 0.2);
   }
+
+  /// The stiffness of a contact of two of the smallest grains (radius r_min), whose duration sets
+  /// the DEM time step: k_n, or for Hertz the tangent stiffness at the typical deflection d_min /
+  /// κ.
+  double small_pair_stiffness(double r_min) const {
+    return model_ == ContactModel::linear ? stiffness_
+                                          : tangent_stiffness(2.0 * r_min / level_, 0.5 * r_min);
+  }
+
+ private:
+  static double stiffness_of(ContactModel model, double level) {
+    return model == ContactModel::linear ? level : std::pow(level, 1.5);
+  }
+  ContactModel model_ = ContactModel::linear;
+  double level_ = 1e4;
+  double stiffness_ = 1e4;
+  double damping_ratio_ = 1.0;
+  bool tensile_viscous_ = true;
 };
 
 }  // namespace phistar::engine::dem

@@ -12,57 +12,73 @@
 
 namespace phistar::engine::dem {
 
-double deviatoric_relaxation_time(const DemOptions& options) {
-  if (options.deviatoric_relaxation_time > 0.0) return options.deviatoric_relaxation_time;
-  // A continuation's stiffer stages hold C τ_s (the stress error per unit strain rate of the shape)
-  // at the first stage's value; the first stage (and a run without continuation) is the single-τ_c
-  // controller, bit for bit.
-  const double first = options.continuation_start, level = options.law.level();
-  return first > 0.0 && level > first * (1.0 + 1e-9) ? options.relaxation_time * (first / level)
-                                                     : options.relaxation_time;
+double stress_scale(const Vec3& prescribed) {
+  return std::min({prescribed[0], prescribed[1], prescribed[2]});
 }
 
-double time_step(const DemOptions& options, double m_min, double r_min) {
-  // Shortest contact: two small grains. Hertz uses the stiffness at the typical deflection h = d/κ,
-  // κ = Ẽ^{2/3}.
-  const double m_eff = 0.5 * m_min, r_eff = 0.5 * r_min;
-  double k = options.law.stiffness;
-  if (options.law.model == ContactModel::hertz)
-    k = options.law.tangent_stiffness(2.0 * r_min / std::pow(options.law.stiffness, 2.0 / 3.0),
-                                      r_eff);
-  return options.time_step_fraction * std::numbers::pi * std::sqrt(m_eff / k);
+double time_step(const ContactLaw& law, double fraction, double m_min, double r_min) {
+  // Shortest contact: two small grains.
+  const double m_eff = 0.5 * m_min;
+  return fraction * std::numbers::pi * std::sqrt(m_eff / law.small_pair_stiffness(r_min));
+}
+
+DemSystem::DemSystem(DemOptions options, Domain* domain, std::unique_ptr<Domain> own)
+    : own_domain_(std::move(own)),
+      domain_(own_domain_ ? own_domain_.get() : domain),
+      options_(options),
+      law_(options.law),
+      controller_(options.relaxation_time, options.max_strain_rate),
+      schedule_(options.law.level(), options.continuation_start, options.continuation_factor,
+                options.continuation_ramp),
+      drift_(options.phi_drift_window),
+      stress_scale_(dem::stress_scale(options.target_stress)),
+      list_(options.skin, options.active_skin) {
+  if (!(stress_scale_ > 0.0 && std::isfinite(stress_scale_)))
+    throw std::invalid_argument("DEM stage: the prescribed stresses must be positive");
+  Vec3 in_units_of_p;  // (σ / P exactly 1 on the axes at the scale: P = 7 runs as P = 1)
+  for (int a = 0; a < 3; ++a) in_units_of_p[a] = options.target_stress[a] / stress_scale_;
+  controller_.set_targets(stress_targets(in_units_of_p));
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options)
-    : own_domain_(std::make_unique<SerialDomain>()),
-      domain_(own_domain_.get()),
-      options_(options),
-      list_(options.skin, options.active_skin) {
+    : DemSystem(options, nullptr, std::make_unique<SerialDomain>()) {
   start(seed, nullptr);
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain)
-    : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
+    : DemSystem(options, &domain, nullptr) {
   start(seed, nullptr);
 }
 
 DemSystem::DemSystem(const HardSphereState& seed, DemOptions options, Domain& domain,
                      const Vec3& lengths)
-    : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
+    : DemSystem(options, &domain, nullptr) {
   start(seed, &lengths);
 }
 
 DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options)
-    : own_domain_(std::make_unique<SerialDomain>()),
-      domain_(own_domain_.get()),
-      options_(options),
-      list_(options.skin, options.active_skin) {
+    : DemSystem(options, nullptr, std::make_unique<SerialDomain>()) {
   restore(snapshot);
 }
 
 DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options, Domain& domain)
-    : domain_(&domain), options_(options), list_(options.skin, options.active_skin) {
+    : DemSystem(options, &domain, nullptr) {
   restore(snapshot);
+}
+
+void DemSystem::set_targets(const AxisTargets& targets) {
+  controller_.set_targets(targets);
+  last_check_.equilibrated = false;  // an equilibrium under other targets: the runs go on
+  // The next step moves the cell at the rates computed at the end of this one: a prescribed rate
+  // takes effect there, a stress target at the controller's next update.
+  for (int a = 0; a < 3; ++a)
+    if (targets[a].mode == AxisMode::strain_rate && !cell_fixed_)
+      cell_.strain_rate[a] = targets[a].value;
+}
+
+double DemSystem::shape_relaxation_time(double level) const {
+  return schedule_.shape_relaxation_time(options_.relaxation_time,
+                                         options_.deviatoric_relaxation_time, level);
 }
 
 void DemSystem::restore(const DemSnapshot& snapshot) {
@@ -71,12 +87,11 @@ void DemSystem::restore(const DemSnapshot& snapshot) {
   cell_ = snapshot.cell;
   time_ = snapshot.time, steps_ = snapshot.steps, cell_fixed_ = snapshot.cell_fixed;
   settled_since_ = snapshot.settled_since;
-  phi_history_.assign(snapshot.phi_history.begin(), snapshot.phi_history.end());
-  final_level_ = options_.law.level();
-  stages_ = snapshot.stages;
-  if (stages_.empty()) stages_.push_back({final_level_, 0.0, 0});
+  drift_.restore(snapshot.phi_history);
+  schedule_.restore(snapshot.stages);
+  if (snapshot.targets) controller_.set_targets(*snapshot.targets);
   if (snapshot.last_check) last_check_ = *snapshot.last_check, has_check_ = true;
-  options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
+  law_ = options_.law.at_level(schedule_.level_at(time_));
   set_up();
   // The forces and sums of the saved step, not recomputed: they hold the strain rates of that step.
   sums_.v = snapshot.sums;
@@ -90,10 +105,11 @@ DemSnapshot DemSystem::snapshot(bool with_grains) const {
   s.cell = cell_;
   s.time = time_, s.steps = steps_, s.cell_fixed = cell_fixed_;
   s.settled_since = settled_since_;
-  s.stages = stages_;
-  s.phi_history.assign(phi_history_.begin(), phi_history_.end());
+  s.stages = schedule_.stages();
+  s.phi_history = drift_.history();
   s.sums = sums_.v;
   if (has_check_) s.last_check = last_check_;
+  s.targets = controller_.targets();
   return s;
 }
 
@@ -102,15 +118,7 @@ void DemSystem::start(const HardSphereState& seed, const Vec3* lengths) {
   domain_->broadcast(cell_.length);
   for (auto& u : p_.u)
     for (double& c : u) c *= options_.initial_velocity_scale;
-  final_level_ = options_.law.level();
-  const double first = options_.continuation_start;
-  if (first > 0.0 && !(options_.continuation_factor > 1.0))
-    throw std::invalid_argument("DEM stage: the stiffness continuation needs a factor above 1");
-  if (first > final_level_ * (1.0 + 1e-9))  // the margin: a Hertz level is Ẽ^{2/3}, rounded
-    throw std::invalid_argument(
-        "DEM stage: the stiffness continuation starts above the contact law's stiffness level");
-  stages_ = {{first > 0.0 ? std::min(first, final_level_) : final_level_, 0.0, 0}};
-  options_.law.stiffness = options_.law.stiffness_at(level_at(time_));
+  law_ = options_.law.at_level(schedule_.level_at(time_));
   set_up();
   compute_forces();
 }
@@ -141,7 +149,7 @@ void DemSystem::set_up() {
   // a pair at the cutoff.
   halo_ = (2.0 * r_max + options_.skin) * (1.0 + 1e-12);
   reach_ = (r_max + options_.skin) * (1.0 + 2e-12);
-  dt_ = dem::time_step(options_, m_min, r_min);  // the free function (time_step() is the accessor)
+  dt_ = dem::time_step(law_, options_.time_step_fraction, m_min, r_min);
   redistribute();
 }
 
@@ -166,8 +174,8 @@ void DemSystem::compute_forces(ContactForces* started) {
   // the count is the same on any decomposition — makes every rank recompute the step coarser.
   SumScales scales = SumScales::from(sums_);
   for (;;) {
-    GrainSums sums = started ? started->finish()
-                             : compute_contact_forces(p_, cell_, list_, options_.law, scales);
+    GrainSums sums =
+        started ? started->finish() : compute_contact_forces(p_, cell_, list_, law_, scales);
     started = nullptr;
     std::array<FixedPoint, GrainSums::kSize + 1> reduced;
     std::copy(sums.v.begin(), sums.v.end(), reduced.begin());
@@ -186,37 +194,16 @@ void DemSystem::compute_forces(ContactForces* started) {
 }
 
 void DemSystem::update_strain_rates() {
-  const Eigen::Vector3d stiffness = sums_.stiffness(cell_.volume()),
-                        viscosity = sums_.viscosity(cell_.volume());
-  const double tau_mean = options_.relaxation_time,
-               tau_shape = deviatoric_relaxation_time(options_);
-  // The stress holds the dashpots' response −Γ ε̇ to the strain rate it was computed with: taken out
-  // and put back at the new rate (implicitly), else the loop ε̇ → σ → ε̇ has gain −Γ/(C τ_c) and
-  // chatters between the caps when large-grain contacts (Γ/C = c/k ∝ √m_eff) dominate the network.
-  double error[3], held[3],
-      mean = 0.0;  // errors; with the dashpots' response taken out; its mean over the axes
-  for (int a = 0; a < 3; ++a) {
-    error[a] = stress_(a, a) - options_.target_stress[a];
-    held[a] = error[a] + viscosity[a] * cell_.strain_rate[a];
-    mean += held[a] / 3.0;
-  }
-  for (int a = 0; a < 3; ++a) {
-    const double c = stiffness[a], gamma = viscosity[a];
-    // One τ for both parts (the default): the single-τ_c expression as it always was, the same
-    // bits.
-    double rate = !(c > 0.0) ? (error[a] > 0.0 ? 1.0 : -1.0)
-                  : tau_shape == tau_mean
-                      ? held[a] / (c * tau_mean + gamma)
-                      : mean / (c * tau_mean + gamma) + (held[a] - mean) / (c * tau_shape + gamma);
-    rate = std::clamp(rate, -options_.max_strain_rate, options_.max_strain_rate);
-    cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rate;
-  }
+  const Vec3 rates = controller_.strain_rates(stress_, sums_.stiffness(cell_.volume()),
+                                              sums_.viscosity(cell_.volume()), cell_.strain_rate,
+                                              shape_relaxation_time());
+  for (int a = 0; a < 3; ++a) cell_.strain_rate[a] = cell_fixed_ ? 0.0 : rates[a];
 }
 
 void DemSystem::step() {
   // On a continuation ramp κ and dt follow the clock (a function of time_ alone: a restart
   // recomputes them).
-  if (stages_.size() > 1) apply_level(level_at(time_));
+  if (schedule_.stages().size() > 1) apply_level(schedule_.level_at(time_));
   const double half = 0.5 * dt_, drag = settled_since_ >= 0.0 ? options_.settle_damping : 0.0;
   // Flat arrays and written-out components, for the vectoriser (the same operations in the same
   // order per component: the bits of the scalar loops). The owned count is read at each kick: a
@@ -290,7 +277,7 @@ void DemSystem::step() {
       list_.refresh_active(p_, cell_, moved), compute_forces();
   } else {
     // The pairs of two owned grains read no ghost: computed while the ghosts' copies travel.
-    ContactForces started(p_, cell_, list_, options_.law, SumScales::from(sums_));
+    ContactForces started(p_, cell_, list_, law_, SumScales::from(sums_));
     domain_->start_refresh(p_);
     started.owned_pairs([this] { domain_->progress_refresh(); });
     domain_->finish_refresh(p_);
@@ -333,15 +320,8 @@ EquilibriumCheck DemSystem::check() {
   c.contacts = static_cast<std::size_t>(domain_->sum(contacts)) / 2;
   c.max_force = domain_->max(max_force);
   c.kinetic_per_grain = from_fixed(kinetic) / static_cast<double>(grains_);
-  for (int a = 0; a < 3; ++a)
-    c.stress_error =
-        std::max(c.stress_error, std::abs(stress_(a, a) / options_.target_stress[a] - 1.0));
-  phi_history_.emplace_back(time_, packing_fraction());
-  while (phi_history_.size() > 2 && phi_history_[1].first <= time_ - options_.phi_drift_window)
-    phi_history_.pop_front();
-  c.phi_drift = phi_history_.front().first <= time_ - options_.phi_drift_window
-                    ? std::abs(packing_fraction() - phi_history_.front().second)
-                    : INFINITY;
+  c.stress_error = controller_.stress_error(stress_);
+  c.phi_drift = drift_.record(time_, packing_fraction());
   if (options_.settle_damping > 0.0 && settled_since_ < 0.0 && c.phi_drift < options_.settle_drift)
     settled_since_ = time_;
   // Overlaps: a pair interpenetrated by the smaller radius means the run has blown up (all ranks
@@ -367,42 +347,24 @@ EquilibriumCheck DemSystem::check() {
             " times the smaller radius at step " + std::to_string(steps_) +
             " (the dynamics blew up: use a smaller time_step_fraction or a larger stiffness)",
         pairs);
-  c.equilibrated = c.max_force < options_.force_tolerance &&
-                   c.stress_error < options_.stress_tolerance &&
-                   c.kinetic_per_grain < options_.kinetic_tolerance &&
-                   c.phi_drift < options_.phi_drift_tolerance;
-  c.equilibrated = c.equilibrated && !ramping(time_);
-  if (c.equilibrated &&
-      stages_.back().level < final_level_) {  // an equilibrium of a softer stage: stiffen
-    set_stage(std::min(final_level_, stages_.back().level * options_.continuation_factor));
+  c.equilibrated = meets(options_.tolerances, c) && !schedule_.ramping(time_);
+  if (c.equilibrated && schedule_.advance(time_, steps_)) {  // a softer stage's equilibrium
+    drift_.clear();  // Φ moves as the stiffer network expands: the drift criterion starts again
     c.equilibrated = false;
   }
   last_check_ = c, has_check_ = true;
   return c;
 }
 
-void DemSystem::set_stage(double level) {
-  stages_.push_back({level, time_, steps_});
-  phi_history_.clear();  // Φ moves as the stiffer network expands: the drift criterion starts again
-}
-
-double DemSystem::level_at(double t) const {
-  const StiffnessStage& now = stages_.back();
-  if (!ramping(t)) return now.level;
-  const double before = stages_[stages_.size() - 2].level;
-  return before * std::pow(now.level / before, (t - now.time) / options_.continuation_ramp);
-}
-
 void DemSystem::apply_level(double level) {
-  options_.law.stiffness = options_.law.stiffness_at(level);
-  dt_ = dem::time_step(options_, m_min_, r_min_);
+  law_ = options_.law.at_level(level);
+  dt_ = dem::time_step(law_, options_.time_step_fraction, m_min_, r_min_);
 }
 
 NetworkStatistics DemSystem::statistics(std::vector<double>* sensitivity) {
   redistribute();
-  const auto& t = options_.target_stress;
-  NetworkStatistics st = network_statistics(p_, cell_, list_, options_.law,
-                                            (t[0] + t[1] + t[2]) / 3.0, *domain_, sensitivity);
+  // Forces in units of the stress scale P (1 in the system's units).
+  NetworkStatistics st = network_statistics(p_, cell_, list_, law_, 1.0, *domain_, sensitivity);
   st.order = bond_order(p_, cell_, list_, *domain_);
   st.g_largest = pair_correlation(p_, cell_, st.species - 1, *domain_);
   return st;
@@ -418,8 +380,8 @@ std::vector<ContactRecord> DemSystem::contacts() {
       const Vec3 l = cell_.separation(p_.s[i], p_.s[j]);
       const double dist = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
       if (dist >= p_.radius[i] + p_.radius[j]) continue;
-      out.push_back({p_.gid[i], p_.gid[j],
-                     pair_force(p_, cell_, options_.law, static_cast<std::uint32_t>(i), j)});
+      out.push_back(
+          {p_.gid[i], p_.gid[j], pair_force(p_, cell_, law_, static_cast<std::uint32_t>(i), j)});
     }
   std::sort(out.begin(), out.end(), [](const ContactRecord& x, const ContactRecord& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;

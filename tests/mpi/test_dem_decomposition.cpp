@@ -405,8 +405,7 @@ TEST(Decomposition, ASnapshotTakenOnAStiffnessRampContinuesBitwise) {
   DemOptions options;
   options.initial_velocity_scale = 0.5;
   options.max_strain_rate = 0.05;
-  options.force_tolerance = options.stress_tolerance = options.kinetic_tolerance =
-      options.phi_drift_tolerance = 1e9;
+  options.tolerances = {1e9, 1e9, 1e9, 1e9};
   options.phi_drift_window = 0.1;
   options.continuation_start = options.law.level() / 100.0, options.continuation_ramp = 2.0;
   expect_snapshot_continues_bitwise(options, 2000, 1100, [&](const DemSnapshot& saved) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// DEM contact laws (PROTOCOL.md §3, §8): analytic forces, Hertz's contact duration, and the
+// DEM contact laws (docs/protocol.md §3, §8): analytic forces, Hertz's contact duration, and the
 // restitution of an isolated binary collision integrated with velocity Verlet — ≈ 1 undamped, ≈ 0
 // at critical damping.
 #include <gtest/gtest.h>
@@ -50,10 +50,27 @@ Collision collide(const ContactLaw& law, double m1, double m2, double r1, double
 TEST(ContactLaw, AnalyticForces) {
   ContactLaw linear{ContactModel::linear, 1e4, 0.0};
   EXPECT_DOUBLE_EQ(linear.force(1e-4, 0.0, 0.5, 0.25), 1.0);
-  ContactLaw hertz{ContactModel::hertz, 3e6, 0.0};
+  ContactLaw hertz{ContactModel::hertz, 2e4, 0.0};  // κ = 2e4: Ẽ = κ^{3/2} = 2.83e6
   // Two grains of diameter d = 1: f = (Ẽ/3) √d h^{3/2}.
   const double h = 1e-4;
-  EXPECT_NEAR(hertz.force(h, 0.0, 0.5, 0.25), 3e6 / 3.0 * std::pow(h, 1.5), 1e-12);
+  EXPECT_NEAR(hertz.force(h, 0.0, 0.5, 0.25), std::pow(2e4, 1.5) / 3.0 * std::pow(h, 1.5), 1e-12);
+}
+
+TEST(ContactLaw, TakesTheStiffnessLevelAndConvertsItOnce) {
+  // κ as given, whatever the law: h/d ~ 1/κ at the stress scale for both.
+  for (double level : {10.0, 3e3, 1e4, 3.7e4, 1e5, 1e9}) {
+    const ContactLaw linear{ContactModel::linear, level}, hertz{ContactModel::hertz, level};
+    EXPECT_EQ(linear.level(), level);
+    EXPECT_EQ(hertz.level(), level);
+    EXPECT_EQ(linear.stiffness(), level);                // k_n = κ P d
+    EXPECT_EQ(hertz.stiffness(), std::pow(level, 1.5));  // Ẽ = κ^{3/2} P
+    EXPECT_EQ(hertz.at_level(level / 7.0).at_level(level).stiffness(), hertz.stiffness());
+    EXPECT_EQ(hertz.with_model(ContactModel::linear).stiffness(), level);
+    // The typical overlap of a small–small contact carrying P d² is d/κ for both laws (to the
+    // Hertz prefactor): f(h = 1/κ) ≈ P d² · O(1).
+    EXPECT_DOUBLE_EQ(linear.force(1.0 / level, 0.0, 0.5, 0.25), 1.0);
+    EXPECT_NEAR(hertz.force(1.0 / level, 0.0, 0.5, 0.25), 1.0 / 3.0, 1e-12);
+  }
 }
 
 TEST(ContactLaw, TensileViscousForceOnlyWhenAllowed) {
@@ -65,7 +82,7 @@ TEST(ContactLaw, TensileViscousForceOnlyWhenAllowed) {
 
 TEST(ContactLaw, UndampedCollisionIsElasticWithHertzDuration) {
   for (const ContactLaw& law :
-       {ContactLaw{ContactModel::linear, 1e4, 0.0}, ContactLaw{ContactModel::hertz, 1e5, 0.0}}) {
+       {ContactLaw{ContactModel::linear, 1e4, 0.0}, ContactLaw{ContactModel::hertz, 2e3, 0.0}}) {
     const Collision c = collide(law, 1.0, 27.0, 0.5, 1.5, 0.1);
     EXPECT_NEAR(c.restitution, 1.0, 2e-3);
     const double expected = law.contact_duration(27.0 / 28.0, 0.375, 0.1);
@@ -75,13 +92,13 @@ TEST(ContactLaw, UndampedCollisionIsElasticWithHertzDuration) {
 
 TEST(ContactLaw, CriticalDampingGivesZeroRestitution) {
   for (const ContactLaw& law :
-       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
+       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 2e3, 1.0}}) {
     for (double mass2 : {1.0, 27.0})
       for (double steps :
            {100.0, 20.0}) {  // 20: the DEM's default step (DemOptions::time_step_fraction 0.05)
         const Collision c = collide(law, 1.0, mass2, 0.5, std::cbrt(mass2) * 0.5, 0.1, steps);
         std::printf("model %d, masses 1:%g, %g steps per contact duration: restitution %.2e\n",
-                    static_cast<int>(law.model), mass2, steps, c.restitution);
+                    static_cast<int>(law.model()), mass2, steps, c.restitution);
         // No rebound: the overlap decays (linear: e ~ 1e-13; Hertz, whose stiffness vanishes with
         // h: ~5e-6).
         EXPECT_LT(std::abs(c.restitution), 1e-4);
@@ -95,7 +112,7 @@ TEST(ContactLaw, ClippedCriticalDampingRestitution) {
       collide(ContactLaw{ContactModel::linear, 1e4, 1.0, false}, 1.0, 27.0, 0.5, 1.5, 0.1);
   EXPECT_NEAR(linear.restitution, std::exp(-2.0), 0.02 * std::exp(-2.0));
   const Collision hertz =
-      collide(ContactLaw{ContactModel::hertz, 1e5, 1.0, false}, 1.0, 1.0, 0.5, 0.5, 0.1);
+      collide(ContactLaw{ContactModel::hertz, 2e3, 1.0, false}, 1.0, 1.0, 0.5, 0.5, 0.1);
   std::printf("clipped Hertz at critical damping: restitution %.4f\n", hertz.restitution);
   EXPECT_GT(hertz.restitution, 0.05);
   EXPECT_LT(hertz.restitution, 0.2);

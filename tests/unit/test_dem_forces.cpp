@@ -380,8 +380,8 @@ TEST(ContactForces, NewtonsThirdLaw) {
 TEST(ContactForces, VectorisedForcesAreTheSumsOfTheReportedPairForces) {
   for (const ContactLaw law : {ContactLaw{ContactModel::linear, 1e4, 1.0, true},
                                ContactLaw{ContactModel::linear, 1e4, 0.5, false},
-                               ContactLaw{ContactModel::hertz, 1e6, 1.0, true},
-                               ContactLaw{ContactModel::hertz, 1e6, 1.0, false}}) {
+                               ContactLaw{ContactModel::hertz, 1e4, 1.0, true},
+                               ContactLaw{ContactModel::hertz, 1e4, 1.0, false}}) {
     PeriodicCell cell;
     DemParticles p = particles_from(dense_binary(), cell);
     for (double& L : cell.length) L *= 0.99;
@@ -425,11 +425,12 @@ TEST(ContactForces, FccCrystalUnderPressure) {
   NeighbourList list(0.2);
   list.build(p, cell);
   for (const ContactLaw& law :
-       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
+       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 2e3, 1.0}}) {
     const GrainSums sums = compute_contact_forces(p, cell, list, law);
     EXPECT_EQ(sums.contacts, 12 * p.owned);
     const Eigen::Matrix3d stress = sums.stress(cell.volume());
-    const double f = law.model == ContactModel::linear ? 1e4 * h : 1e5 / 3.0 * std::pow(h, 1.5);
+    const double f =
+        law.model() == ContactModel::linear ? 1e4 * h : law.stiffness() / 3.0 * std::pow(h, 1.5);
     const double pressure = 2.0 * std::numbers::sqrt2 * f / ((1.0 - h) * (1.0 - h));
     for (int a = 0; a < 3; ++a) {
       EXPECT_NEAR(stress(a, a) / pressure, 1.0, 1e-9);
@@ -513,8 +514,8 @@ TEST(ContactForces, OutOfRangeTermsAreCountedAndTheOtherSumsUnchanged) {
   NeighbourList list(0.2);
   list.build(p, cell);
   for (const ContactLaw& law :
-       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e5, 1.0}}) {
-    SCOPED_TRACE(law.model == ContactModel::linear
+       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 2e3, 1.0}}) {
+    SCOPED_TRACE(law.model() == ContactModel::linear
                      ? "linear"
                      : "Hertz");  // (Hertz: NaN kn, cn for apart pairs)
     const GrainSums first = compute_contact_forces(p, cell, list, law);

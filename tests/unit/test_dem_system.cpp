@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Serial DEM compaction: an FCC crystal compressed by the pressure controller must land on the
 // analytic equilibrium — every contact carrying f = P (d − h)² / (2√2) and Φ = π/(3√2) · (d / (d −
-// h))³ with h the overlap of that force (linear: h = f/k_n; Hertz: f = (Ẽ/3) √d h^{3/2}).
+// h))³ with h the overlap of that force (linear: h = f/k_n; Hertz: f = (Ẽ/3) √d h^{3/2}); the
+// stress scale is the unit (P = 7 runs bit for bit as P = 1); an axis driven at a strain rate
+// follows it exactly.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -22,8 +25,8 @@ double fcc_overlap(const ContactLaw& law) {
   double h = 0.0;
   for (int k = 0; k < 100; ++k) {
     const double f = (1.0 - h) * (1.0 - h) / (2.0 * std::numbers::sqrt2);
-    h = law.model == ContactModel::linear ? f / law.stiffness
-                                          : std::pow(3.0 * f / law.stiffness, 2.0 / 3.0);
+    h = law.model() == ContactModel::linear ? f / law.stiffness()
+                                            : std::pow(3.0 * f / law.stiffness(), 2.0 / 3.0);
   }
   return h;
 }
@@ -31,7 +34,7 @@ double fcc_overlap(const ContactLaw& law) {
 
 TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
   for (const ContactLaw& law :
-       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
+       {ContactLaw{ContactModel::linear, 1e4, 1.0}, ContactLaw{ContactModel::hertz, 1e4, 1.0}}) {
     HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
     DemOptions options;
     options.law = law;
@@ -44,8 +47,8 @@ TEST(DemSystem, FccLandsOnTheAnalyticEquilibrium) {
     const double h = fcc_overlap(law);
     const double phi =
         std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
-    EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
+    EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model());
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.tolerances.stress);
   }
 }
 
@@ -54,7 +57,7 @@ TEST(DemSystem, AStiffnessContinuationEndsOnTheAnalyticEquilibriumOfTheFinalStif
   // continuation_ramp, and the run ends on the FCC oracle of the law's own stiffness, at its time
   // step.
   for (const ContactLaw& law :
-       {ContactLaw{ContactModel::linear, 1e5, 1.0}, ContactLaw{ContactModel::hertz, 1e6, 1.0}}) {
+       {ContactLaw{ContactModel::linear, 1e5, 1.0}, ContactLaw{ContactModel::hertz, 1e4, 1.0}}) {
     HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
     DemOptions options;
     options.law = law;
@@ -67,21 +70,21 @@ TEST(DemSystem, AStiffnessContinuationEndsOnTheAnalyticEquilibriumOfTheFinalStif
                                 << c.max_force;
     const auto& stages = dem.stiffness_stages();
     ASSERT_EQ(stages.size(), 3u);
-    EXPECT_NEAR(stages[0].level, level / 100.0, 1e-9 * level);
+    EXPECT_EQ(stages[0].level, level / 100.0);
     EXPECT_NEAR(stages[1].level, level / 10.0, 1e-9 * level);
     EXPECT_EQ(stages[2].level, level);
     EXPECT_GT(stages[1].time, options.phi_drift_window);  // a full drift window at the first stage
     EXPECT_GT(stages[2].time,
               stages[1].time + options.continuation_ramp + options.phi_drift_window);
-    EXPECT_EQ(dem.contact_law().stiffness, law.stiffness);
-    EXPECT_EQ(dem.time_step(), time_step(options));
+    EXPECT_EQ(dem.contact_law().stiffness(), law.stiffness());
+    EXPECT_EQ(dem.time_step(), time_step(options.law, options.time_step_fraction));
     EXPECT_NEAR(dt_first / dem.time_step(), 10.0, 1e-9);  // dt ∝ κ^{-1/2} for both laws (time_step)
     EXPECT_EQ(c.contacts, 6u * 108u);
     const double h = fcc_overlap(law);
     const double phi =
         std::numbers::pi / (3.0 * std::numbers::sqrt2) * std::pow(1.0 / (1.0 - h), 3);
-    EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model);
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.stress_tolerance);
+    EXPECT_NEAR(dem.packing_fraction(), phi, 1e-4 * h) << "model " << static_cast<int>(law.model());
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(dem.stress()(a, a), 1.0, options.tolerances.stress);
   }
 }
 
@@ -196,30 +199,9 @@ TEST(DemSystem, FccUnderAnAxialStressLandsOnTheAffineCrystalWhateverTheShapeCont
     EXPECT_NEAR(L[2] / L[0], ay / ax, 1e-7) << "shape τ " << shape;
     EXPECT_NEAR(dem.packing_fraction(), 2.0 * std::numbers::pi / (3.0 * ax * ay * ay), 1e-8)
         << "shape τ " << shape;
-    EXPECT_NEAR(dem.stress()(0, 0), 1.1, 1.1 * options.stress_tolerance);
-    EXPECT_NEAR(dem.stress()(1, 1), 1.0, options.stress_tolerance);
+    EXPECT_NEAR(dem.stress()(0, 0), 1.1, 1.1 * options.tolerances.stress);
+    EXPECT_NEAR(dem.stress()(1, 1), 1.0, options.tolerances.stress);
   }
-}
-
-TEST(DemSystem, TheShapeControllerTimeIsTauCButInAContinuationsStifferStages) {
-  DemOptions o;
-  o.relaxation_time = 0.05;
-  for (const double kappa : {1e3, 1e4, 1e5}) {
-    o.law = {ContactModel::linear, kappa, 1.0};
-    EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);  // the single-τ_c controller, bit for bit
-  }
-  o.continuation_start = 1e4;  // stages from κ0 = 1e4: C τ_s held at its κ0 value
-  o.law = {ContactModel::linear, 1e4, 1.0};
-  EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
-  o.law = {ContactModel::linear, 1e5, 1.0};
-  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-15);
-  o.law = {ContactModel::hertz, std::pow(1e4, 1.5),
-           1.0};  // Hertz at κ0 itself (Ẽ^{2/3} with its round-off)
-  EXPECT_EQ(deviatoric_relaxation_time(o), 0.05);
-  o.law = {ContactModel::hertz, std::pow(1e5, 1.5), 1.0};
-  EXPECT_NEAR(deviatoric_relaxation_time(o), 0.005, 1e-12);
-  o.deviatoric_relaxation_time = 0.02;  // an explicit value is used as it is
-  EXPECT_EQ(deviatoric_relaxation_time(o), 0.02);
 }
 
 TEST(DemSystem, TheSettlingDragWaitsForPhiToSettleThenDampsTheFluctuatingVelocitiesAtItsRate) {
@@ -310,4 +292,79 @@ TEST(DemSystem, HowARunIsSplitChangesNoBitOfTheTrajectory) {
   EXPECT_TRUE(whole.particles().s == split.particles().s);
   EXPECT_TRUE(whole.particles().u == split.particles().u);
   EXPECT_EQ(whole.cell().length, split.cell().length);
+}
+
+namespace {
+HardSphereState seeded_binary() {
+  SeedSpec spec;
+  spec.composition = binary_composition(300, 3.0, 0.5);
+  spec.phi0 = 0.05, spec.phi1 = 0.66, spec.growth_rate = 0.05;
+  return run_seeding(spec).state;
+}
+}  // namespace
+
+TEST(DemSystem, TheStressScaleIsTheUnitSoP7RunsBitForBitAsP1) {
+  // κ, τ and every tolerance are in units of the stress scale P (the smallest prescribed stress):
+  // stresses (7, 7, 7) and (14, 7, 7) are the states (1, 1, 1) and (2, 1, 1) — the same
+  // dimensionless trajectory, bit for bit, through contacts, the controller and the checks.
+  const HardSphereState seed = seeded_binary();
+  for (const auto& [unit, scaled] :
+       {std::pair{Vec3{1, 1, 1}, Vec3{7, 7, 7}}, std::pair{Vec3{2, 1, 1}, Vec3{14, 7, 7}}}) {
+    DemOptions a, b;
+    a.target_stress = unit, b.target_stress = scaled;
+    DemSystem one(seed, a), seven(seed, b);
+    EXPECT_EQ(one.stress_scale(), 1.0);
+    EXPECT_EQ(seven.stress_scale(), 7.0);
+    EXPECT_EQ(seven.targets()[0].value, unit[0]);
+    EXPECT_EQ(seven.targets()[1].value, 1.0);
+    EquilibriumCheck c1, c7;
+    for (int k = 0; k < 6000; ++k) {
+      one.step(), seven.step();
+      if (k % 1000 == 999) c1 = one.check(), c7 = seven.check();
+    }
+    EXPECT_GT(one.contacts().size(), seed.size()) << "a contact network, not a gas";
+    EXPECT_TRUE(one.particles().s == seven.particles().s);
+    EXPECT_TRUE(one.particles().u == seven.particles().u);
+    EXPECT_EQ(one.cell().length, seven.cell().length);
+    EXPECT_EQ(one.cell().strain_rate, seven.cell().strain_rate);
+    EXPECT_TRUE(one.stress() == seven.stress());
+    EXPECT_EQ(c1.stress_error, c7.stress_error);
+    EXPECT_EQ(c1.max_force, c7.max_force);
+    EXPECT_EQ(c1.kinetic_per_grain, c7.kinetic_per_grain);
+    EXPECT_EQ(c1.rattlers, c7.rattlers);
+  }
+}
+
+TEST(DemSystem, AnAxisDrivenAtAStrainRateFollowsItWhileTheOthersHoldTheirStress) {
+  // FCC with x and y at σ = P and z shortened at ε̇ = −2e−5 / τ: L_z(t) = L_z(0) ∏ (1 + ε̇ dt)
+  // exactly as the integrator applies it, the stress criterion looks at x and y only, and z
+  // carries more than P.
+  HardSphereState fcc = place_fcc(binary_composition(108, 3.0, 0.0), 0.70);
+  DemOptions options;
+  DemSystem dem(fcc, options);
+  dem.run_to_equilibrium(200000);  // the isotropic crystal first
+  AxisTargets targets = dem.targets();
+  const double rate = -2e-5;
+  targets[2] = {AxisMode::strain_rate, rate};
+  dem.set_targets(targets);
+  double lz = dem.cell().length[2];
+  const double dt = dem.time_step();
+  for (int k = 0; k < 20000; ++k) {
+    dem.step();
+    lz *= 1.0 + rate * dt;
+  }
+  EXPECT_EQ(dem.cell().strain_rate[2], rate);
+  EXPECT_NEAR(dem.cell().length[2] / lz, 1.0, 1e-14);
+  // Then z held (rate 0): x and y relax to P while z keeps what the shortening loaded on it, and
+  // the criteria judge x and y only.
+  targets[2].value = 0.0;
+  dem.set_targets(targets);
+  const double held = dem.cell().length[2];
+  const EquilibriumCheck c = dem.run_to_equilibrium(400000);
+  EXPECT_TRUE(c.equilibrated) << "stress error " << c.stress_error;
+  EXPECT_EQ(dem.cell().length[2], held);
+  EXPECT_GT(dem.stress()(2, 2), 1.5) << "z was not compressed";
+  EXPECT_LT(std::abs(dem.stress()(0, 0) - 1.0), options.tolerances.stress);
+  EXPECT_EQ(c.stress_error,
+            std::max(std::abs(dem.stress()(0, 0) - 1.0), std::abs(dem.stress()(1, 1) - 1.0)));
 }

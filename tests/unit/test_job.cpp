@@ -108,8 +108,9 @@ stress = [1.2, 1, 1]
   EXPECT_NE(text.find("temperature_tolerance"), std::string::npos);  // defaults are explicit
   EXPECT_NE(text.find("force_tolerance"), std::string::npos);
   ASSERT_TRUE(b.has_dem);
-  EXPECT_EQ(b.dem_options().law.model, engine::dem::ContactModel::hertz);
-  EXPECT_DOUBLE_EQ(b.dem_options().law.stiffness, 1e6);  // Ẽ = κ^{3/2}
+  EXPECT_EQ(b.dem_options().law.model(), engine::dem::ContactModel::hertz);
+  EXPECT_EQ(b.dem_options().law.level(), 1e4);             // κ as written
+  EXPECT_DOUBLE_EQ(b.dem_options().law.stiffness(), 1e6);  // Ẽ = κ^{3/2}
   EXPECT_EQ(b.dem_options().target_stress[0], 1.2);
   EXPECT_NE(text.find("deviatoric_relaxation_time = 0.0"),
             std::string::npos);  // the rule of DemOptions unless set

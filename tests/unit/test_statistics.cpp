@@ -50,7 +50,7 @@ TEST(Statistics, FccCrystalUnderPressure) {
       EXPECT_NEAR(st.fabric(a, b), a == b ? 1.0 / 3.0 : 0.0, 1e-6);
       EXPECT_NEAR(st.stress(a, b), dem.stress()(a, b), 1e-6);
     }
-  EXPECT_NEAR(st.stress.trace() / 3.0, 1.0, options.stress_tolerance);
+  EXPECT_NEAR(st.stress.trace() / 3.0, 1.0, options.tolerances.stress);
   EXPECT_NEAR(st.sensitivity_mean[0], 12.0 * f, 1e-3);
   for (double s : sensitivity) EXPECT_NEAR(s, 12.0 * f, 1e-3);
   std::int64_t around_one = st.histogram[9] + st.histogram[10], total = 0;

@@ -1,0 +1,569 @@
+// SPDX-License-Identifier: MIT
+#include "job_schema.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <sstream>
+
+#include "dem/stiffness_schedule.hpp"
+#include "job.hpp"
+#include "job_error.hpp"
+
+namespace phistar::io {
+
+namespace {
+
+using engine::AgitationMode;
+using engine::PlacementKind;
+using engine::dem::ContactModel;
+
+const double kFccMax = std::numbers::pi / (3.0 * std::numbers::sqrt2);
+
+std::string fmt(double v) { return format_number(v); }
+
+struct Range {
+  double lo, hi;
+  bool lo_open, hi_open;
+};
+Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range above(double lo, double hi) { return {lo, hi, true, false}; }  ///< (lo, hi]
+Range below(double lo, double hi) { return {lo, hi, false, true}; }  ///< [lo, hi)
+Range inside(double lo, double hi) { return {lo, hi, true, true}; }  ///< (lo, hi)
+
+/// What a key needs beyond its type, range and meaning.
+struct Extra {
+  std::string default_text{};
+  std::function<bool(const Job&)> shown{};
+  bool trajectory = true;
+};
+
+template <typename T>
+using Field = T& (*)(Job&);
+
+template <typename T>
+KeySpec bound(KeySpec k, Field<T> field, const Extra& x) {
+  k.get = [field](const Job& j) -> KeyValue { return field(const_cast<Job&>(j)); };
+  k.set = [field](Job& j, const KeyValue& v) { field(j) = std::get<T>(v); };
+  k.default_text = x.default_text, k.shown = x.shown, k.trajectory = x.trajectory;
+  return k;
+}
+
+KeySpec number(std::string name, Field<double> field, Range r, std::string unit,
+               std::string meaning, const Extra& x = {}) {
+  KeySpec k{std::move(name), KeyType::number, std::move(unit), std::move(meaning)};
+  k.lo = r.lo, k.hi = r.hi, k.lo_open = r.lo_open, k.hi_open = r.hi_open;
+  return bound(std::move(k), field, x);
+}
+
+KeySpec integer(std::string name, Field<std::int64_t> field, double lo, double hi, std::string unit,
+                std::string meaning, const Extra& x = {}) {
+  KeySpec k{std::move(name), KeyType::integer, std::move(unit), std::move(meaning)};
+  k.lo = lo, k.hi = hi;
+  return bound(std::move(k), field, x);
+}
+
+KeySpec text(std::string name, Field<std::string> field, std::string meaning, const Extra& x = {}) {
+  return bound(KeySpec{std::move(name), KeyType::text, "", std::move(meaning)}, field, x);
+}
+
+/// A choice between named values of an enumeration (or a plain string when E is std::string).
+template <typename E>
+KeySpec choice(std::string name, std::vector<std::pair<std::string, E>> options, E& (*field)(Job&),
+               std::string meaning, const Extra& x = {}) {
+  KeySpec k{std::move(name), KeyType::choice, "", std::move(meaning)};
+  for (const auto& o : options) k.choices.push_back(o.first);
+  k.get = [field, options](const Job& j) -> KeyValue {
+    for (const auto& [text, value] : options)
+      if (value == field(const_cast<Job&>(j))) return text;
+    return options.front().first;
+  };
+  k.set = [field, options](Job& j, const KeyValue& v) {
+    for (const auto& [text, value] : options)
+      if (text == std::get<std::string>(v)) field(j) = value;
+  };
+  k.default_text = x.default_text, k.shown = x.shown, k.trajectory = x.trajectory;
+  return k;
+}
+
+bool growing(const Job& j) { return j.agitation.mode == AgitationMode::grow; }
+bool helper(const Job& j) { return !j.system.explicit_species; }
+const Extra kOutputOnly{"", nullptr, false};
+
+// ---- [job]
+TableSpec job_table() {
+  TableSpec t{"job", "who the job is", false, ""};
+  t.keys = {
+      text("name", +[](Job& j) -> std::string& { return j.name; },
+           "the job's name in outputs (a sweep's series add \":\" and their folder)",
+           {"the file name without its extension", nullptr, false}),
+      text("description", +[](Job& j) -> std::string& { return j.description; }, "free text",
+           {"none", [](const Job& j) { return !j.description.empty(); }, false}),
+  };
+  KeySpec seed{"seed", KeyType::integer, "", "random seed of the job; sample k uses stream k"};
+  seed.lo = 0, seed.hi = static_cast<double>(INT64_MAX);
+  seed.get = [](const Job& j) -> KeyValue { return static_cast<std::int64_t>(j.seed); };
+  seed.set = [](Job& j, const KeyValue& v) {
+    j.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(v));
+  };
+  t.keys.push_back(seed);
+  return t;
+}
+
+// ---- [system]
+void system_rules(Job& job, const RuleContext& c) {
+  auto& sys = job.system;
+  if (sys.explicit_species) {
+    for (const char* key : {"n", "size_ratio", "large_fraction", "n_large"})
+      if (c.given(key))
+        c.fail(key,
+               "give either [[system.species]] or the binary helper (n, size_ratio, "
+               "large_fraction), not both");
+    auto& list = sys.composition.species;
+    std::sort(list.begin(), list.end(),
+              [](const auto& a, const auto& b) { return a.diameter < b.diameter; });
+    for (std::size_t k = 1; k < list.size(); ++k)
+      if (list[k].diameter == list[k - 1].diameter)
+        c.fail("species", "two species share the diameter " + fmt(list[k].diameter));
+    const double d0 = list.front().diameter;
+    for (auto& sp : list) sp.diameter /= d0;  // the smallest diameter is the length unit
+    sys.n = sys.composition.total();
+    sys.size_ratio = list.back().diameter;
+    sys.large_fraction = list.size() > 1 ? sys.composition.volume_fraction(list.size() - 1) : 0.0;
+    return;
+  }
+  if (!c.given("n")) c.fail("n", "required: the number of grains (or list [[system.species]])");
+  if (sys.large_fraction > 0.0 && sys.size_ratio == 1.0)
+    c.fail("size_ratio", "must exceed 1 when large_fraction > 0");
+  try {
+    sys.composition = engine::binary_composition(sys.n, sys.size_ratio, sys.large_fraction);
+  } catch (const std::invalid_argument& e) {
+    c.fail("large_fraction", e.what());
+  }
+  if (sys.large_fraction > 0.0 && sys.composition.species.size() < 2)
+    c.fail("large_fraction", "rounds to no large grain for n = " + std::to_string(sys.n));
+  const std::int64_t got =
+      sys.composition.species.size() > 1 ? sys.composition.species[1].count : 0;
+  if (sys.n_large && *sys.n_large != got)
+    c.fail("n_large", "inconsistent with n, size_ratio and large_fraction, which give N2 = " +
+                          std::to_string(got));
+}
+
+TableSpec system_table() {
+  TableSpec t{"system",
+              "the grains: a binary helper (n, size_ratio, large_fraction) or a list of species",
+              true, "give n, or [[system.species]]"};
+  KeySpec species{"species", KeyType::species, "",
+                  "explicit species, [[system.species]] tables of diameter (any length unit: the "
+                  "smallest is the unit d) and count, instead of the binary helper"};
+  species.default_text = "none (the binary helper)";
+  species.get = [](const Job& j) -> KeyValue { return j.system.composition.species; };
+  species.set = [](Job& j, const KeyValue& v) {
+    j.system.composition.species = std::get<std::vector<engine::Species>>(v);
+    j.system.explicit_species = true;
+  };
+  species.shown = [](const Job& j) { return j.system.explicit_species; };
+  KeySpec n_large{"n_large", KeyType::integer, "",
+                  "expected N2, checked against the rounding of the helper"};
+  n_large.lo = 0, n_large.hi = 1e8;
+  n_large.default_text = "not checked (the resolved job writes the helper's N2)";
+  n_large.get = [](const Job& j) -> KeyValue {
+    const auto& s = j.system.composition.species;
+    return std::int64_t{s.size() > 1 ? s[1].count : 0};
+  };
+  n_large.set = [](Job& j, const KeyValue& v) { j.system.n_large = std::get<std::int64_t>(v); };
+  n_large.shown = helper;
+  t.keys = {
+      species,
+      integer("n", +[](Job& j) -> std::int64_t& { return j.system.n; }, 2, 1e8, "",
+              "total number of grains", {"required (or [[system.species]])", helper}),
+      number("size_ratio", +[](Job& j) -> double& { return j.system.size_ratio; }, closed(1, 100),
+             "", "D/d of the binary mixture", {"", helper}),
+      number("large_fraction", +[](Job& j) -> double& { return j.system.large_fraction; },
+             below(0, 1), "", "solid volume fraction p of the large grains", {"", helper}),
+      n_large,
+  };
+  t.rules = system_rules;
+  return t;
+}
+
+// ---- [placement]
+void placement_rules(Job& job, const RuleContext& c) {
+  const auto& pl = job.placement;
+  if (!c.given("phi")) c.fail("phi", "required: the initial packing fraction Φ0");
+  if (pl.kind == PlacementKind::random && pl.phi > 0.45)
+    c.fail("phi",
+           "random sequential addition cannot reach Φ0 > 0.45 (it jams near 0.38 for one size); "
+           "use kind = \"fcc\" or a lower phi");
+  if (pl.kind == PlacementKind::fcc) {
+    if (job.system.composition.species.size() != 1)
+      c.fail("kind", "an FCC lattice needs a single species (large_fraction = 0)");
+    const std::int64_t n = job.system.n;
+    const auto cells = std::llround(std::cbrt(static_cast<double>(n) / 4.0));
+    if (4 * cells * cells * cells != n)
+      c.fail("kind", "an FCC lattice needs system.n = 4·k³ (e.g. 500, 1372, 2916, 4000); n = " +
+                         std::to_string(n));
+  }
+}
+
+TableSpec placement_table() {
+  TableSpec t{"placement", "the initial placement of the grains", true, "kind, phi"};
+  t.keys = {
+      choice<PlacementKind>(
+          "kind", {{"random", PlacementKind::random}, {"fcc", PlacementKind::fcc}},
+          +[](Job& j) -> PlacementKind& { return j.placement.kind; },
+          "random sequential addition (large grains first) or an FCC lattice (N = 4k³, one "
+          "species)"),
+      number("phi", +[](Job& j) -> double& { return j.placement.phi; }, above(0, kFccMax), "",
+             "initial packing fraction Φ0", {"required"}),
+      integer(
+          "max_failures", +[](Job& j) -> std::int64_t& { return j.placement.max_failures; }, 1,
+          1e12, "", "consecutive failed random tries per grain before giving up"),
+  };
+  t.rules = placement_rules;
+  return t;
+}
+
+// ---- [agitation]
+void agitation_rules(Job& job, const RuleContext& c) {
+  const auto& ag = job.agitation;
+  if (ag.mode == AgitationMode::mix) {
+    if (c.given("phi"))
+      c.fail("phi",
+             "mixing runs at the placement's packing fraction; remove phi or use mode = \"grow\"");
+    if (c.given("growth_rate")) c.fail("growth_rate", "only meaningful with mode = \"grow\"");
+    if (c.given("growth_constant"))
+      c.fail("growth_constant", "only meaningful with mode = \"grow\"");
+    if (!c.given("collisions_per_grain"))
+      c.fail("collisions_per_grain", "required with mode = \"mix\": the length of the mixing run");
+    return;
+  }
+  if (!c.given("phi"))
+    c.fail("phi", "required with mode = \"grow\": the final packing fraction Φ1");
+  if (ag.phi <= job.placement.phi)
+    c.fail("phi", "must exceed placement.phi = " + fmt(job.placement.phi) + " for a growth");
+  const bool rate = c.given("growth_rate"), target = c.given("collisions_per_grain");
+  if (rate && target)
+    c.fail("collisions_per_grain",
+           "give growth_rate or collisions_per_grain (a target for choosing the rate), not both");
+  if (!rate && !target)
+    c.fail("growth_rate", "give growth_rate, or collisions_per_grain as a target");
+  if (c.given("growth_constant") && !target)
+    c.fail("growth_constant",
+           "guides the search for a rate that hits collisions_per_grain; with a fixed "
+           "growth_rate there is none");
+}
+
+TableSpec agitation_table() {
+  TableSpec t{"agitation", "the event-driven hard-sphere stage", true,
+              "mode = \"grow\" or \"mix\""};
+  t.keys = {
+      choice<AgitationMode>(
+          "mode", {{"grow", AgitationMode::grow}, {"mix", AgitationMode::mix}},
+          +[](Job& j) -> AgitationMode& { return j.agitation.mode; },
+          "Lubachevsky–Stillinger growth from Φ0 to Φ1, or elastic mixing at fixed Φ0"),
+      number("phi", +[](Job& j) -> double& { return j.agitation.phi; }, inside(0, kFccMax), "",
+             "final packing fraction Φ1 of the growth", {"required with mode = \"grow\"", growing}),
+      number("growth_rate", +[](Job& j) -> double& { return j.agitation.growth_rate; },
+             above(0, 10), "", "γ = (d d_min/dt) / sqrt(kT/m_min)",
+             {"chosen for collisions_per_grain",
+              [](const Job& j) { return j.agitation.growth_rate > 0.0; }}),
+      number("collisions_per_grain",
+             +[](Job& j) -> double& { return j.agitation.collisions_per_grain; }, above(0, 1e9), "",
+             "collisions / N: the length of a mixing run, or a growth's target",
+             {"required with mode = \"mix\" (or growth_rate)",
+              [](const Job& j) { return j.agitation.collisions_per_grain > 0.0; }}),
+      number("growth_constant", +[](Job& j) -> double& { return j.agitation.growth_constant; },
+             above(0, 1e3), "",
+             "first guess of c = γ · collisions_per_grain, where the rate search starts",
+             {"", [](const Job& j) { return growing(j) && j.agitation.growth_rate == 0.0; }}),
+      number(
+          "target_tolerance", +[](Job& j) -> double& { return j.agitation.target_tolerance; },
+          inside(0, 1), "", "relative tolerance on the collision target"),
+      integer(
+          "max_iterations", +[](Job& j) -> std::int64_t& { return j.agitation.max_iterations; }, 1,
+          50, "", "growth runs allowed to hit the collision target"),
+      number(
+          "skin", +[](Job& j) -> double& { return j.agitation.skin; }, above(0, 5), "d_min",
+          "neighbour-shell thickness in smallest diameters"),
+      number(
+          "dilute_skin", +[](Job& j) -> double& { return j.agitation.dilute_skin; }, closed(0, 5),
+          "d_min", "extra shell thickness × Φ at low density"),
+      number(
+          "temperature_tolerance",
+          +[](Job& j) -> double& { return j.agitation.temperature_tolerance; }, inside(0, 1), "",
+          "relative temperature drift before rescaling"),
+      number(
+          "max_reduced_pressure",
+          +[](Job& j) -> double& { return j.agitation.max_reduced_pressure; }, closed(10, 1e12), "",
+          "Z = PV/NkT at which a growth counts as jammed"),
+  };
+  t.rules = agitation_rules;
+  return t;
+}
+
+// ---- [dem]
+void dem_rules(Job& job, const RuleContext& c) {
+  auto& d = job.dem;
+  auto& o = d.options;
+  if (o.active_skin > o.skin) c.fail("active_skin", "must be in (0, skin = " + fmt(o.skin) + "]");
+  const double level = o.law.level();
+  if (!c.given("continuation_start"))
+    o.continuation_start = engine::dem::default_continuation_start(level);
+  if (o.continuation_start > 0.0 && (o.continuation_start < 10.0 || o.continuation_start > level))
+    c.fail("continuation_start",
+           "must be 0 (no continuation) or in [10, stiffness = " + fmt(level) + "]");
+  if (d.max_time <= o.phi_drift_window)
+    c.fail("max_time", "must exceed phi_drift_window = " + fmt(o.phi_drift_window) + " τ");
+}
+
+TableSpec dem_table() {
+  using engine::dem::ContactLaw;
+  TableSpec t{"dem", "the DEM compaction to equilibrium (needed by `phistar run`)", false, ""};
+  t.present = &Job::has_dem;
+  KeySpec contact{"contact", KeyType::choice, "", "the normal contact law"};
+  contact.choices = {"linear", "hertz"};
+  contact.get = [](const Job& j) -> KeyValue {
+    return std::string(j.dem.options.law.model() == ContactModel::hertz ? "hertz" : "linear");
+  };
+  contact.set = [](Job& j, const KeyValue& v) {
+    auto& law = j.dem.options.law;
+    law = law.with_model(std::get<std::string>(v) == "hertz" ? ContactModel::hertz
+                                                             : ContactModel::linear);
+  };
+  KeySpec stiffness{"stiffness", KeyType::number, "",
+                    "stiffness level κ = k_n/(P d), or (Ẽ/P)^(2/3) for Hertz"};
+  stiffness.lo = 10, stiffness.hi = 1e9;
+  stiffness.get = [](const Job& j) -> KeyValue { return j.dem.options.law.level(); };
+  stiffness.set = [](Job& j, const KeyValue& v) {
+    j.dem.options.law = j.dem.options.law.at_level(std::get<double>(v));
+  };
+  KeySpec damping{"damping_ratio", KeyType::number, "",
+                  "fraction of the critical damping of each pair"};
+  damping.lo = 0, damping.hi = 10;
+  damping.get = [](const Job& j) -> KeyValue { return j.dem.options.law.damping_ratio(); };
+  damping.set = [](Job& j, const KeyValue& v) {
+    auto& law = j.dem.options.law;
+    law = law.with_damping(std::get<double>(v), law.tensile_viscous());
+  };
+  KeySpec tensile{"tensile_viscous", KeyType::boolean, "",
+                  "whether the viscous force may pull while the grains overlap (restitution 0)"};
+  tensile.get = [](const Job& j) -> KeyValue { return j.dem.options.law.tensile_viscous(); };
+  tensile.set = [](Job& j, const KeyValue& v) {
+    auto& law = j.dem.options.law;
+    law = law.with_damping(law.damping_ratio(), std::get<bool>(v));
+  };
+  KeySpec stress{"stress", KeyType::stresses, "any",
+                 "prescribed σ11, σ22, σ33; the smallest is the stress scale P, the unit of every "
+                 "stress, force and tolerance"};
+  stress.get = [](const Job& j) -> KeyValue { return j.dem.options.target_stress; };
+  stress.set = [](Job& j, const KeyValue& v) {
+    j.dem.options.target_stress = std::get<engine::Vec3>(v);
+  };
+  t.keys = {
+      contact,
+      stiffness,
+      damping,
+      tensile,
+      stress,
+      number(
+          "time_step_fraction", +[](Job& j) -> double& { return j.dem.options.time_step_fraction; },
+          above(0, 0.2), "", "time step / small–small contact duration"),
+      number(
+          "skin", +[](Job& j) -> double& { return j.dem.options.skin; }, closed(0.2, 5), "d_min",
+          "neighbour-list skin (≥ 0.2: the bond-order statistics use the lists)"),
+      number(
+          "active_skin", +[](Job& j) -> double& { return j.dem.options.active_skin; }, above(0, 5),
+          "d_min", "gap below which a listed pair enters the force kernel (speed only)"),
+      number(
+          "relaxation_time", +[](Job& j) -> double& { return j.dem.options.relaxation_time; },
+          above(0, 1e3), "τ", "stress-controller time τ_c"),
+      number(
+          "deviatoric_relaxation_time",
+          +[](Job& j) -> double& { return j.dem.options.deviatoric_relaxation_time; },
+          closed(0, 1e3), "τ",
+          "controller τ for the deviatoric part of the stress error (0: relaxation_time, in a "
+          "continuation's stiffer stages relaxation_time · κ0/κ)"),
+      number(
+          "max_strain_rate", +[](Job& j) -> double& { return j.dem.options.max_strain_rate; },
+          above(0, 1), "1/τ", "cap of |ε̇|"),
+      number(
+          "force_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.force; },
+          above(0, 1), "P⟨d⟩²", "max net force on a non-rattler"),
+      number(
+          "stress_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.stress; },
+          above(0, 1), "", "max |σ_aa/σ*_a − 1|"),
+      number(
+          "kinetic_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.kinetic; },
+          above(0, 1), "P d³", "kinetic energy per grain"),
+      number(
+          "phi_drift_tolerance",
+          +[](Job& j) -> double& { return j.dem.options.tolerances.phi_drift; }, above(0, 1), "",
+          "max |ΔΦ| over phi_drift_window"),
+      number(
+          "phi_drift_window", +[](Job& j) -> double& { return j.dem.options.phi_drift_window; },
+          above(0, 1e6), "τ", "the window of the Φ drift criterion"),
+      number(
+          "settle_damping", +[](Job& j) -> double& { return j.dem.options.settle_damping; },
+          closed(0, 1e3), "1/τ",
+          "drag rate on the fluctuating velocities once Φ has settled (0: none)"),
+      number(
+          "settle_drift", +[](Job& j) -> double& { return j.dem.options.settle_drift; },
+          above(0, 1), "", "|ΔΦ| over phi_drift_window below which the settling drag switches on"),
+      number("continuation_start",
+             +[](Job& j) -> double& { return j.dem.options.continuation_start; }, closed(0, 1e9),
+             "", "stiffness level κ of the first continuation stage (0: none)",
+             {"1e4 when stiffness > 1e4, else 0"}),
+      number(
+          "continuation_factor",
+          +[](Job& j) -> double& { return j.dem.options.continuation_factor; }, above(1, 1e3), "",
+          "κ ratio between continuation stages"),
+      number(
+          "continuation_ramp", +[](Job& j) -> double& { return j.dem.options.continuation_ramp; },
+          closed(0, 1e3), "τ", "time over which κ rises from one stage to the next"),
+      number(
+          "max_time", +[](Job& j) -> double& { return j.dem.max_time; }, above(0, 1e9), "τ",
+          "cap of the compaction time (a sample stopped there is not equilibrated)", kOutputOnly),
+      number(
+          "progress_interval", +[](Job& j) -> double& { return j.dem.progress_interval; },
+          above(0, 1e9), "τ", "time between progress lines", kOutputOnly),
+      choice<std::string>(
+          "partition", {{"grid", "grid"}, {"metis", "metis"}},
+          +[](Job& j) -> std::string& { return j.dem.partition; },
+          "the MPI split of the cell: a rank grid or METIS blocks (results identical, speed "
+          "differs)",
+          kOutputOnly),
+  };
+  t.rules = dem_rules;
+  return t;
+}
+
+TableSpec series_table() {
+  TableSpec t{"series", "how many independent samples `phistar run` makes", false, ""};
+  t.keys = {integer(
+      "samples", +[](Job& j) -> std::int64_t& { return j.series.samples; }, 1, 1e6, "",
+      "number of independent samples M", kOutputOnly)};
+  return t;
+}
+
+TableSpec output_table() {
+  TableSpec t{"output", "checkpoints and trajectory of the DEM stage", false, ""};
+  t.keys = {
+      number(
+          "checkpoint_minutes", +[](Job& j) -> double& { return j.output.checkpoint_minutes; },
+          closed(0, 1e6), "min", "wall-clock minutes between checkpoints, 0: none", kOutputOnly),
+      integer(
+          "checkpoint_steps", +[](Job& j) -> std::int64_t& { return j.output.checkpoint_steps; }, 0,
+          static_cast<double>(INT64_MAX), "steps", "DEM steps between checkpoints, 0: none",
+          kOutputOnly),
+      integer(
+          "trajectory_steps", +[](Job& j) -> std::int64_t& { return j.output.trajectory_steps; }, 0,
+          static_cast<double>(INT64_MAX), "steps",
+          "DEM steps between trajectory frames, 0: no trajectory", kOutputOnly),
+  };
+  return t;
+}
+
+std::string type_name(const KeySpec& k) {
+  switch (k.type) {
+    case KeyType::number:
+      return "number";
+    case KeyType::integer:
+      return "integer";
+    case KeyType::boolean:
+      return "boolean";
+    case KeyType::text:
+      return "string";
+    case KeyType::choice:
+      return "string";
+    case KeyType::stresses:
+      return "3 numbers";
+    case KeyType::species:
+      return "array of tables";
+  }
+  return "";
+}
+
+std::string value_text(const KeyValue& v) {
+  if (const double* d = std::get_if<double>(&v)) return fmt(*d);
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const auto* s = std::get_if<std::string>(&v)) return "\"" + *s + "\"";
+  if (const auto* a = std::get_if<engine::Vec3>(&v))
+    return "[" + fmt((*a)[0]) + ", " + fmt((*a)[1]) + ", " + fmt((*a)[2]) + "]";
+  return "";
+}
+
+}  // namespace
+
+const std::vector<TableSpec>& job_schema() {
+  static const std::vector<TableSpec> tables = {
+      job_table(), system_table(), placement_table(), agitation_table(),
+      dem_table(), series_table(), output_table()};
+  return tables;
+}
+
+std::string allowed_text(const KeySpec& k) {
+  switch (k.type) {
+    case KeyType::number:
+      return std::string(k.lo_open ? "(" : "[") + fmt(k.lo) + ", " + fmt(k.hi) +
+             (k.hi_open ? ")" : "]");
+    case KeyType::integer:
+      return "[" + std::to_string(static_cast<std::int64_t>(k.lo)) + ", " +
+             (k.hi >= static_cast<double>(INT64_MAX)
+                  ? std::string("2^63 − 1")
+                  : std::to_string(static_cast<std::int64_t>(k.hi))) +
+             "]";
+    case KeyType::boolean:
+      return "true, false";
+    case KeyType::text:
+      return "any";
+    case KeyType::choice: {
+      std::string list;
+      for (const auto& c : k.choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+      return list;
+    }
+    case KeyType::stresses:
+      return "three positive numbers";
+    case KeyType::species:
+      return "diameter > 0, count ≥ 1 per species";
+  }
+  return "";
+}
+
+std::string job_keys_markdown() {
+  const Job defaults;
+  std::ostringstream out;
+  out << "# Job keys\n\n"
+         "Every key a job file takes, generated from the program's own table of keys (`phistar "
+         "keys`; a test fails when this file and the program differ). A key not listed here is "
+         "an error, as is a value outside its allowed range. `phistar check JOB.toml` prints a "
+         "job with every default filled in. Keys marked *no* under *trajectory* do not change a "
+         "sample's trajectory: a checkpoint continues under a job that differs only in them.\n"
+         "Units: d_min is the smallest diameter, P the stress scale (the smallest prescribed "
+         "stress), τ = √(m_min / (d_min P)); see docs/protocol.md.\n";
+  for (const TableSpec& t : job_schema()) {
+    out << "\n## [" << t.name << "]" << (t.required ? " (required)" : "") << "\n\n"
+        << t.meaning << ".\n\n"
+        << "| key | type | default | unit | allowed | trajectory | meaning |\n"
+        << "|---|---|---|---|---|---|---|\n";
+    for (const KeySpec& k : t.keys) {
+      std::string def = k.default_text;
+      if (def.empty()) def = "`" + value_text(k.get(defaults)) + "`";
+      std::string allowed = allowed_text(k);
+      for (std::size_t at = 0; (at = allowed.find('|', at)) != std::string::npos; at += 2)
+        allowed.replace(at, 1, "\\|");
+      out << "| `" << k.name << "` | " << type_name(k) << " | " << def << " | "
+          << (k.unit.empty() ? "–" : k.unit) << " | " << allowed << " | "
+          << (k.trajectory ? "yes" : "no") << " | " << k.meaning << " |\n";
+    }
+  }
+  out << "\n## [sweep]\n\n"
+         "Dotted job keys with lists of values, e.g. `\"system.n\" = [352, 704]`: every "
+         "combination (the first key varying slowest) is a series of its own, in "
+         "`OUTDIR/<key>=<value>_…/` (docs/user-guide.md).\n";
+  return out.str();
+}
+
+}  // namespace phistar::io
