@@ -11,6 +11,7 @@
 
 #include "communicator.hpp"
 #include "export_command.hpp"
+#include "job_schema.hpp"
 #include "run_command.hpp"
 #include "seed_command.hpp"
 #include "stats_command.hpp"
@@ -74,6 +75,8 @@ int main(int argc, char** argv) {
   auto* check = cli.add_subcommand(
       "check", "validate a job file and print the resolved job (all defaults filled)");
   check->add_option("job", job, "job file (TOML)")->required();
+  auto* keys = cli.add_subcommand(
+      "keys", "print the reference of every job key, as Markdown (docs/job-keys.md is its output)");
 
   try {
     cli.parse(argc, argv);
@@ -96,6 +99,10 @@ int main(int argc, char** argv) {
                    phistar::decomposition::Communicator::world().rank(), e.what());
       phistar::decomposition::Communicator::world().abort(1);
     }
+  }
+  if (*keys) {
+    std::fputs(phistar::io::job_keys_markdown().c_str(), stdout);
+    return 0;
   }
   return phistar::app::check_command(job);
 }

@@ -93,7 +93,7 @@ const Extra kOutputOnly{"", nullptr, false};
 
 // ---- [job]
 TableSpec job_table() {
-  TableSpec t{"job", "who the job is", false, ""};
+  TableSpec t{"job", "The job's name, description and random seed", false, ""};
   t.keys = {
       text("name", +[](Job& j) -> std::string& { return j.name; },
            "the job's name in outputs (a sweep's series add \":\" and their folder)",
@@ -152,7 +152,8 @@ void system_rules(Job& job, const RuleContext& c) {
 
 TableSpec system_table() {
   TableSpec t{"system",
-              "the grains: a binary helper (n, size_ratio, large_fraction) or a list of species",
+              "The grains: a binary mixture by its helper (n, size_ratio, large_fraction), or a "
+              "list of species",
               true, "give n, or [[system.species]]"};
   KeySpec species{"species", KeyType::species, "",
                   "explicit species, [[system.species]] tables of diameter (any length unit: the "
@@ -208,7 +209,7 @@ void placement_rules(Job& job, const RuleContext& c) {
 }
 
 TableSpec placement_table() {
-  TableSpec t{"placement", "the initial placement of the grains", true, "kind, phi"};
+  TableSpec t{"placement", "The initial placement of the grains (stage 1)", true, "kind, phi"};
   t.keys = {
       choice<PlacementKind>(
           "kind", {{"random", PlacementKind::random}, {"fcc", PlacementKind::fcc}},
@@ -256,7 +257,7 @@ void agitation_rules(Job& job, const RuleContext& c) {
 }
 
 TableSpec agitation_table() {
-  TableSpec t{"agitation", "the event-driven hard-sphere stage", true,
+  TableSpec t{"agitation", "The event-driven hard-sphere agitation (stage 2)", true,
               "mode = \"grow\" or \"mix\""};
   t.keys = {
       choice<AgitationMode>(
@@ -320,7 +321,8 @@ void dem_rules(Job& job, const RuleContext& c) {
 
 TableSpec dem_table() {
   using engine::dem::ContactLaw;
-  TableSpec t{"dem", "the DEM compaction to equilibrium (needed by `phistar run`)", false, ""};
+  TableSpec t{"dem", "The DEM compaction to equilibrium (stage 3; needed by `phistar run`)", false,
+              ""};
   t.present = &Job::has_dem;
   KeySpec contact{"contact", KeyType::choice, "", "the normal contact law"};
   contact.choices = {"linear", "hertz"};
@@ -440,7 +442,7 @@ TableSpec dem_table() {
 }
 
 TableSpec series_table() {
-  TableSpec t{"series", "how many independent samples `phistar run` makes", false, ""};
+  TableSpec t{"series", "How many independent samples `phistar run` makes", false, ""};
   t.keys = {integer(
       "samples", +[](Job& j) -> std::int64_t& { return j.series.samples; }, 1, 1e6, "",
       "number of independent samples M", kOutputOnly)};
@@ -448,7 +450,7 @@ TableSpec series_table() {
 }
 
 TableSpec output_table() {
-  TableSpec t{"output", "checkpoints and trajectory of the DEM stage", false, ""};
+  TableSpec t{"output", "Checkpoints and trajectory of the DEM stage", false, ""};
   t.keys = {
       number(
           "checkpoint_minutes", +[](Job& j) -> double& { return j.output.checkpoint_minutes; },

@@ -59,6 +59,11 @@ if(PHISTAR_CLANG_FORMAT)
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(style_format PROPERTIES LABELS "style" TIMEOUT 120)
 endif()
+# docs/job-keys.md is what `phistar keys` prints from the job schema: regenerate it with
+#   ./build/app/phistar keys > docs/job-keys.md
+add_test(NAME doc_job_keys COMMAND bash -c "\"$1\" keys | diff -u \"$2\" -" doc_job_keys
+         $<TARGET_FILE:phistar> ${PROJECT_SOURCE_DIR}/docs/job-keys.md)
+set_tests_properties(doc_job_keys PROPERTIES LABELS "style" TIMEOUT 60)
 add_test(NAME style_mpi_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_mpi_tests.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(style_mpi_tests PROPERTIES LABELS "style" TIMEOUT 60)
 if(NOT PHISTAR_CLANG_FORMAT)

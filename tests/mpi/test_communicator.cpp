@@ -15,23 +15,9 @@
 #include "communicator.hpp"
 #include "job.hpp"
 #include "ls/seeding.hpp"
+#include "support/fixtures.hpp"
 
 using namespace phistar;
-
-namespace {
-const char* kJob = R"(
-[job]
-seed = 3
-[system]
-n = 300
-large_fraction = 0.5
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.55
-growth_rate = 0.05
-)";
-}
 
 TEST(Communicator, TransportDefaultsKeepTheUsersValue) {
   const char* name = "OMPI_MCA_btl_vader_eager_limit";
@@ -52,7 +38,7 @@ TEST(Communicator, JobAndSeedReachEveryRankBitwise) {
   std::string text;
   engine::HardSphereState state;
   if (comm.rank() == 0) {
-    const io::Job job = io::parse_job(kJob, "inline.toml");
+    const io::Job job = io::load_job(phistar::testing::fixture("jobs/binary_300.toml").string());
     text = job.to_toml();
     state = engine::run_seeding(job.seed_spec(0)).state;
   }

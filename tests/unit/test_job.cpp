@@ -13,15 +13,13 @@
 
 #include "job.hpp"
 #include "job_error.hpp"
+#include "support/fixtures.hpp"
 
 namespace fs = std::filesystem;
 using namespace phistar;
 
 namespace {
-fs::path source_dir() {
-  const char* s = std::getenv("PHISTAR_SOURCE_DIR");
-  return s ? fs::path(s) : fs::path(".");
-}
+using phistar::testing::source_dir;
 
 std::string header_value(const fs::path& file, const std::string& tag) {
   std::ifstream in(file);
@@ -84,22 +82,7 @@ TEST(JobFiles, EveryShippedJobParses) {
 }
 
 TEST(ResolvedJob, RoundTripsAndFillsDefaults) {
-  const io::Job a = io::parse_job(R"(
-[system]
-n = 700
-size_ratio = 3
-large_fraction = 0.5
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.68
-collisions_per_grain = 300
-[dem]
-contact = "hertz"
-stiffness = 1e4
-stress = [1.2, 1, 1]
-)",
-                                  "inline.toml");
+  const io::Job a = io::load_job(phistar::testing::fixture("jobs/hertz_axial.toml").string());
   const std::string text = a.to_toml();
   const io::Job b = io::parse_job(text, "resolved.toml");
   EXPECT_EQ(b.to_toml(), text);
@@ -114,16 +97,8 @@ stress = [1.2, 1, 1]
   EXPECT_EQ(b.dem_options().target_stress[0], 1.2);
   EXPECT_NE(text.find("deviatoric_relaxation_time = 0.0"),
             std::string::npos);  // the rule of DemOptions unless set
-  EXPECT_EQ(io::parse_job(R"([system]
-n = 500
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.6
-growth_rate = 0.01
-[dem]
-deviatoric_relaxation_time = 0.02
-)",
+  EXPECT_EQ(io::parse_job(phistar::testing::fixture_text("jobs/small_growth.toml") +
+                              "[dem]\ndeviatoric_relaxation_time = 0.02\n",
                           "shape.toml")
                 .dem_options()
                 .deviatoric_relaxation_time,
@@ -132,11 +107,8 @@ deviatoric_relaxation_time = 0.02
 
 TEST(ResolvedJob, AboveKappa1e4TheCompactionStartsWithAContinuationFrom1e4UnlessItIsSetTo0) {
   const auto job = [](const std::string& dem) {
-    return io::parse_job(
-        "[system]\nn = 500\n[placement]\nphi = 0.05\n[agitation]\nphi = 0.6\ngrowth_rate = "
-        "0.01\n[dem]\n" +
-            dem,
-        "inline.toml");
+    return io::parse_job(phistar::testing::fixture_text("jobs/small_growth.toml") + "[dem]\n" + dem,
+                         "inline.toml");
   };
   EXPECT_EQ(job("stiffness = 1e5\n").dem_options().continuation_start, 1e4);
   EXPECT_EQ(job("contact = \"hertz\"\nstiffness = 3e4\n").dem_options().continuation_start,
@@ -152,21 +124,7 @@ TEST(ResolvedJob, AboveKappa1e4TheCompactionStartsWithAContinuationFrom1e4Unless
 }
 
 TEST(ResolvedJob, ExplicitSpeciesAreSortedAndNormalised) {
-  const io::Job j = io::parse_job(R"(
-[system]
-[[system.species]]
-diameter = 6.0
-count = 10
-[[system.species]]
-diameter = 2.0
-count = 300
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.6
-growth_rate = 0.05
-)",
-                                  "species.toml");
+  const io::Job j = io::load_job(phistar::testing::fixture("jobs/two_species.toml").string());
   ASSERT_EQ(j.system.composition.species.size(), 2u);
   EXPECT_EQ(j.system.composition.species[0].diameter, 1.0);
   EXPECT_EQ(j.system.composition.species[0].count, 300);
@@ -214,24 +172,13 @@ TEST(Sweep, EverySweepJobExpandsToResolvedSeries) {
 }
 
 namespace {
-const char* kSweepBase = R"([job]
-name = "fss"
-[system]
-n = 700
-size_ratio = 3
-large_fraction = 0.5
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.6
-growth_rate = 0.05
-[dem]
-stiffness = 1e4
-)";
-}
+/// 13 lines, without a comment: the tests append a [sweep] at line 14 and check the lines errors
+/// name.
+const std::string kSweepBase = phistar::testing::fixture_text("jobs/sweep_base.toml");
+}  // namespace
 
 TEST(Sweep, ExpandsToEveryCombinationInOrder) {
-  const std::string text = std::string(kSweepBase) + R"(
+  const std::string text = kSweepBase + R"(
 [sweep]
 "system.n" = [352, 704, 1372]
 system.large_fraction = [0.5, 0.7]
@@ -261,8 +208,7 @@ dem.stiffness = [1e4]
 
 TEST(Sweep, KeysSharingALastPartAreLabelledInFull) {
   const auto jobs = io::parse_jobs(
-      std::string(kSweepBase) +
-          "[sweep]\n\"placement.phi\" = [0.05, 0.1]\n\"agitation.phi\" = [0.6, 0.62]\n",
+      kSweepBase + "[sweep]\n\"placement.phi\" = [0.05, 0.1]\n\"agitation.phi\" = [0.6, 0.62]\n",
       "s.toml");
   ASSERT_EQ(jobs.size(), 4u);
   EXPECT_EQ(jobs[1].sweep_label, "placement.phi=0.05_agitation.phi=0.62");
@@ -272,7 +218,7 @@ TEST(Sweep, KeysSharingALastPartAreLabelledInFull) {
 TEST(Sweep, BadSweepsNameTheirLine) {
   auto error_of = [](const std::string& sweep) {
     try {
-      io::parse_jobs(std::string(kSweepBase) + "[sweep]\n" + sweep, "s.toml");
+      io::parse_jobs(kSweepBase + "[sweep]\n" + sweep, "s.toml");
     } catch (const io::JobError& e) {
       return std::string(e.what());
     }
@@ -305,7 +251,7 @@ TEST(Sweep, BadSweepsNameTheirLine) {
             std::string::npos);
   // a bad value that is not swept keeps its own line (line 13: stiffness)
   try {
-    std::string text = std::string(kSweepBase) + "[sweep]\n\"system.n\" = [352, 704]\n";
+    std::string text = kSweepBase + "[sweep]\n\"system.n\" = [352, 704]\n";
     text.replace(text.find("stiffness = 1e4"), 15, "stiffness = -5");
     io::parse_jobs(text, "s.toml");
     ADD_FAILURE() << "accepted";
@@ -315,7 +261,7 @@ TEST(Sweep, BadSweepsNameTheirLine) {
   }
   // a sweep given to a one-series reader
   try {
-    io::parse_job(std::string(kSweepBase) + "[sweep]\n\"system.n\" = [352]\n", "s.toml");
+    io::parse_job(kSweepBase + "[sweep]\n\"system.n\" = [352]\n", "s.toml");
     ADD_FAILURE() << "accepted";
   } catch (const io::JobError& e) {
     EXPECT_NE(std::string(e.what()).find("s.toml:14: key 'sweep': this file is a sweep"),
