@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "export_command.hpp"
+#include "exit_status.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,7 @@
 namespace phistar::app {
 
 namespace {
-constexpr int kBadInput = 2;
+constexpr int kBadInput = code(ExitStatus::bad_input);
 
 std::string g17(double v) {
   char buf[40];

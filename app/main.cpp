@@ -12,16 +12,17 @@
 #include "communicator.hpp"
 #include "export_command.hpp"
 #include "job_schema.hpp"
+#include "provenance.hpp"
 #include "run_command.hpp"
 #include "seed_command.hpp"
 #include "stats_command.hpp"
-#include "version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{
       "phistar — maximum random packing fraction Φ* of sphere mixtures (Roux, Chevoir & "
       "Toussaint)"};
-  cli.set_version_flag("--version", phistar::kVersion);
+  cli.set_version_flag("--version", "phistar " + phistar::io::describe(phistar::io::this_build()) +
+                                        "\nbuilt with " + phistar::io::this_build().build_flags);
   cli.require_subcommand(1);
 
   std::string job, output;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "seed_command.hpp"
+#include "exit_status.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -14,7 +15,7 @@
 namespace phistar::app {
 
 namespace {
-constexpr int kBadInput = 2;
+constexpr int kBadInput = code(ExitStatus::bad_input);
 }
 
 int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& r) {

@@ -26,11 +26,11 @@ struct StateOutput {
 };
 
 /// `shared` holds the part of the file that is the same on every rank (observables, arrays, job
-/// text, ranks, checkpoint group); the grains come from `dem`. Returns the checksum of the grain
-/// rows written (summed over the ranks, the same on every rank).
-std::int64_t write_dem_state(const std::string& path, const decomposition::Communicator& comm,
-                             const engine::dem::DemSystem& dem, io::StateFile shared,
-                             const StateOutput& extra);
+/// text, ranks, checkpoint group); the grains come from `dem` (with restart data: their checksum
+/// too, summed over the ranks).
+void write_dem_state(const std::string& path, const decomposition::Communicator& comm,
+                     const engine::dem::DemSystem& dem, io::StateFile shared,
+                     const StateOutput& extra);
 
 /// The sample's trajectory (io/trajectory_file.hpp): a frame of the positions (each rank its gid
 /// block), box, Φ and stress whenever frame() is called. Collective.
@@ -50,9 +50,5 @@ class TrajectoryWriter {
   const decomposition::Communicator& comm_;
   const engine::dem::DemSystem& dem_;
 };
-
-/// Order-independent checksum of grain rows (each row hashed to 32 bits, then summed: the sum over
-/// gid blocks of any rank count is the same number).
-std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows);
 
 }  // namespace phistar::app

@@ -89,6 +89,16 @@ std::map<std::string, double> statistics_observables(const engine::dem::NetworkS
   return out;
 }
 
+std::vector<std::pair<std::string, double>> statistics_series_columns(
+    const nlohmann::ordered_json& statistics) {
+  std::vector<std::pair<std::string, double>> out{{"z_star", statistics.at("z_star")}};
+  for (const char* group : {"x0", "z", "F", "F2", "F_rms_over_mean"})
+    for (const auto& [k, v] : statistics.at(group).items())
+      out.emplace_back(std::string(group) + "_" + k, v.get<double>());
+  for (const char* key : {"q6", "crystal_like_fraction"}) out.emplace_back(key, statistics.at(key));
+  return out;
+}
+
 void print_statistics(const engine::dem::NetworkStatistics& st) {
   const int S = st.species;
   std::printf(

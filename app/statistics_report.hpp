@@ -7,6 +7,8 @@
 
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,5 +21,9 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
 /// q6, crystal_like_fraction as H5MD observables (z* is written by the run as coordination_star).
 std::map<std::string, double> statistics_observables(const engine::dem::NetworkStatistics& st);
 void print_statistics(const engine::dem::NetworkStatistics& st);
+/// The statistics' columns of series.csv, from a statistics_json block: z_star, then x0, z, F, F2
+/// and F_rms_over_mean per species or family ("F_12"), q6 and crystal_like_fraction.
+std::vector<std::pair<std::string, double>> statistics_series_columns(
+    const nlohmann::ordered_json& statistics);
 
 }  // namespace phistar::app

@@ -13,7 +13,7 @@
 
 #include "hdf5_handle.hpp"
 #include "mpi_handle.hpp"
-#include "version.hpp"
+#include "provenance.hpp"
 
 namespace phistar::io {
 
@@ -91,7 +91,7 @@ void write_h5md_header(hid_t file) {
   write_string_attribute(author, "name", "phistar user");
   Handle creator = group(h5md, "creator");
   write_string_attribute(creator, "name", "phistar");
-  write_string_attribute(creator, "version", kVersion);
+  write_string_attribute(creator, "version", this_build().version);
 }
 
 void write_box_attributes(hid_t box) {
@@ -104,6 +104,16 @@ void write_box_attributes(hid_t box) {
               "create boundary");
   const char periodic[3][9] = {"periodic", "periodic", "periodic"};
   check(H5Awrite(attr, type, periodic), "write boundary");
+}
+
+/// /parameters/{phistar_version, git_revision, git_dirty, build_flags} (read back by
+/// read_provenance).
+void write_provenance(hid_t parameters, const Provenance& p, const Target& t) {
+  write_string_dataset(parameters, "phistar_version", p.version, t);
+  write_string_dataset(parameters, "git_revision", p.revision, t);
+  const int dirty = p.dirty ? 1 : 0;
+  write_dataset(parameters, "git_dirty", H5T_NATIVE_INT, H5T_STD_I32LE, {}, &dirty, t);
+  write_string_dataset(parameters, "build_flags", p.build_flags, t);
 }
 
 }  // namespace hdf5
@@ -184,6 +194,21 @@ std::string read_string_dataset(hid_t file, const std::string& path, const std::
   Handle space(H5Dget_space(set), H5Sclose, "get dataspace");
   H5Dvlen_reclaim(mem, space, H5P_DEFAULT, &p);
   return s;
+}
+
+/// What a file says of the code that made it; "unknown" where it says nothing (files before
+/// provenance: only phistar_version).
+Provenance read_provenance(hid_t file, const std::string& file_name) {
+  Provenance p;
+  auto text = [&](const char* path, std::string& out) {
+    if (H5Lexists(file, path, H5P_DEFAULT) > 0) out = read_string_dataset(file, path, file_name);
+  };
+  text("/parameters/phistar_version", p.version);
+  text("/parameters/git_revision", p.revision);
+  text("/parameters/build_flags", p.build_flags);
+  if (H5Lexists(file, "/parameters/git_dirty", H5P_DEFAULT) > 0)
+    p.dirty = read_scalar<int>(file, "/parameters/git_dirty", H5T_NATIVE_INT, file_name) != 0;
+  return p;
 }
 
 /// Rows [first, first + count) of a 1-D or 2-D (…×cols) dataset.
@@ -342,7 +367,7 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     {
       Handle par = group(file, "parameters");
       write_string_dataset(par, "job", f.job_text, t);
-      write_string_dataset(par, "phistar_version", kVersion, t);
+      hdf5::write_provenance(par, f.provenance, t);
       const int ranks = f.ranks;
       write_dataset(par, "ranks", H5T_NATIVE_INT, H5T_STD_I32LE, {}, &ranks, t);
     }
@@ -446,6 +471,7 @@ StateFile read_state(const std::string& path, hsize_t first, hsize_t count, bool
     }
   }
   f.job_text = read_string_dataset(file, "/parameters/job", path);
+  f.provenance = read_provenance(file, path);
   f.ranks = read_scalar<int>(file, "/parameters/ranks", H5T_NATIVE_INT, path);
   if (H5Lexists(file, "/observables", H5P_DEFAULT) <= 0)
     throw std::runtime_error(path + ": not a phistar state file: missing /observables");

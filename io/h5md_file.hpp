@@ -17,6 +17,7 @@
 
 #include "communicator.hpp"
 #include "hard_sphere_state.hpp"
+#include "provenance.hpp"
 
 namespace phistar::io {
 
@@ -42,6 +43,9 @@ struct StateFile {
   std::map<std::string, std::vector<std::int64_t>> checkpoint_integers;
   std::string job_text;
   int ranks = 1;
+  /// Written as /parameters/{phistar_version, git_revision, git_dirty, build_flags}: this
+  /// program's unless set; what the file says when read ("unknown" for older files).
+  Provenance provenance = this_build();
 };
 
 /// Several processes writing one file together (parallel HDF5, MPI-IO, collective transfers): each

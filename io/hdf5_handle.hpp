@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "provenance.hpp"
+
 namespace phistar::io::hdf5 {
 
 /// Owns one HDF5 identifier and closes it with the matching function.
@@ -60,6 +62,8 @@ void write_dataset(hid_t parent, const char* name, hid_t mem_type, hid_t file_ty
 void write_string_dataset(hid_t parent, const char* name, const std::string& value,
                           const Target& t);
 void write_h5md_header(hid_t file);
+/// /parameters/{phistar_version, git_revision, git_dirty, build_flags} into `parameters`.
+void write_provenance(hid_t parameters, const Provenance& p, const Target& t);
 void write_box_attributes(hid_t box);
 
 }  // namespace phistar::io::hdf5

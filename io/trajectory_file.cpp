@@ -117,6 +117,7 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
     element(obs, "stress", {3, 3});
     Handle par = group(file, "parameters");
     hdf5::write_string_dataset(par, "job", job_text, t);
+    hdf5::write_provenance(par, this_build(), t);
   }
   std::int32_t renamed = 1;
   if (slice.first && std::rename(tmp.c_str(), path.c_str()) != 0) renamed = 0;

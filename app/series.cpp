@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#include "series.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "h5md_file.hpp"
+#include "rank0.hpp"
+#include "sample_files.hpp"
+#include "sample_run.hpp"
+#include "series_tables.hpp"
+#include "text_file.hpp"
+
+namespace phistar::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// What a sample's folder holds. Its outputs are complete and consistent when result.json reads
+/// back, names the sample, and final.h5 reads back with the same Φ* (anything else is redone,
+/// from a checkpoint if there is one); such a sample is finished if it equilibrated or ran to a
+/// time cap of at least `cap`, and capped (continued from its checkpoint at the cap) if a smaller
+/// cap stopped it.
+enum class SampleState { absent, finished, capped };
+
+SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, SampleResult& r) {
+  try {
+    std::ifstream in(dir / io::kResult);
+    if (!in) return SampleState::absent;
+    r = SampleResult::from_json(nlohmann::ordered_json::parse(in));
+    if (r.sample != sample) return SampleState::absent;
+    const io::StateFile f = io::read_state_file((dir / io::kFinalState).string());
+    if (f.observables.at("packing_fraction") != r.phi_star) return SampleState::absent;
+    return r.equilibrated || r.tau >= cap ? SampleState::finished : SampleState::capped;
+  } catch (const std::exception&) {
+    return SampleState::absent;
+  }
+}
+
+/// Rank 0 of the sample's group: whether it is kept; if not, its folder made ready (created, room
+/// checked, what a killed write left removed). Throws std::runtime_error for an unusable folder.
+bool keep_or_prepare(const io::Job& job, const fs::path& dir, std::uint64_t k, SampleResult& r) {
+  const SampleState state = sample_state(dir, k, job.dem.max_time, r);
+  if (state == SampleState::finished) {
+    std::printf("phistar run: %s sample %llu finished before (Phi* = %.6f%s): kept\n",
+                job.name.c_str(), static_cast<unsigned long long>(k), r.phi_star,
+                r.equilibrated ? "" : ", not equilibrated at the time cap");
+    return true;
+  }
+  if (state == SampleState::capped)
+    std::printf(
+        "phistar run: %s sample %llu stopped at the time cap before (tau %.1f): on to max_time = "
+        "%g tau, from its latest checkpoint if one is kept\n",
+        job.name.c_str(), static_cast<unsigned long long>(k), r.tau, job.dem.max_time);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error(dir.string() +
+                             ": cannot create the output directory: " + ec.message());
+  const auto& o = job.dem.options;
+  const double frames = job.output.trajectory_steps > 0
+                            ? job.dem.max_time /
+                                  engine::dem::time_step(o.law, o.time_step_fraction) /
+                                  static_cast<double>(job.output.trajectory_steps)
+                            : 0.0;
+  const std::uint64_t bytes =
+      io::sample_bytes(static_cast<std::uint64_t>(job.system.composition.total()), frames);
+  io::check_writable((dir / io::kFinalState).string(), 2 * bytes + (1u << 20));  // a margin
+  io::remove_unfinished(dir);
+  return false;
+}
+
+}  // namespace
+
+SeriesOutcome run_series(const io::Job& job, const fs::path& outdir,
+                         const decomposition::Communicator& world, const SeriesRequest& request) {
+  SeriesOutcome outcome;
+  const int groups = world.size() / request.ranks_per_sample,
+            group = world.rank() / request.ranks_per_sample;
+  const decomposition::Communicator comm = groups == 1 ? world : world.split(group);
+  std::vector<std::uint64_t> list;
+  if (request.only_sample)
+    list.push_back(*request.only_sample);
+  else
+    for (std::int64_t k = 0; k < request.samples.value_or(job.series.samples); ++k)
+      list.push_back(static_cast<std::uint64_t>(k));
+  std::string mine;  // this group's results, one JSON document per line (group rank 0)
+  ExitStatus failure = ExitStatus::ok;
+  for (std::size_t at = 0; at < list.size() && failure == ExitStatus::ok; ++at) {
+    if (static_cast<int>(at % groups) != group) continue;
+    const std::uint64_t k = list[at];
+    const fs::path dir = io::sample_dir(outdir, k);
+    SampleResult result;
+    bool kept = false;
+    const ExitStatus ready = rank0_try(comm, [&] { kept = keep_or_prepare(job, dir, k, result); });
+    if (ready != ExitStatus::ok) {
+      failure = ready;
+      break;
+    }
+    std::int32_t keep = kept ? 1 : 0;
+    comm.broadcast(std::span<std::int32_t>(&keep, 1));
+    if (!keep) {
+      SampleOutcome o = run_sample(job, dir, k, comm);
+      const ExitStatus status = shared_status(comm, o.status);  // rank 0's: it writes
+      if (status != ExitStatus::ok && status != ExitStatus::capped) {
+        failure = status;
+        break;
+      }
+      result = std::move(o.result);
+    }
+    if (comm.rank() == 0) mine += result.to_json().dump() + "\n";
+  }
+  // Every group reaches this point: the worst failure wins, then rank 0 collects the results.
+  failure =
+      static_cast<ExitStatus>(static_cast<int>(world.max(static_cast<double>(code(failure)))));
+  if (failure != ExitStatus::ok) {
+    outcome.status = failure;
+    return outcome;
+  }
+  const auto gathered = world.gather(
+      std::vector<std::byte>(reinterpret_cast<const std::byte*>(mine.data()),
+                             reinterpret_cast<const std::byte*>(mine.data()) + mine.size()));
+  outcome.status = rank0_try(
+      world,
+      [&] {
+        std::istringstream lines(
+            std::string(reinterpret_cast<const char*>(gathered.data()), gathered.size()));
+        for (std::string line; std::getline(lines, line);)
+          outcome.results.push_back(SampleResult::from_json(nlohmann::ordered_json::parse(line)));
+        std::sort(outcome.results.begin(), outcome.results.end(),
+                  [](const auto& a, const auto& b) { return a.sample < b.sample; });
+        ExitStatus status = ExitStatus::ok;
+        for (const auto& r : outcome.results)
+          if (!r.equilibrated) status = ExitStatus::capped;
+        if (request.only_sample) return status;
+        const fs::path table = outdir / io::kSeries;
+        io::write_text_atomically(table.string(), series_csv(outcome.results));
+        const auto [mean, sd] = mean_std(outcome.results, "phi_star");
+        std::printf(
+            "phistar run: %s, %zu sample%s (%d group%s of %d rank%s): <Phi*> = %.6f, std %.6f; "
+            "wrote %s\n",
+            job.name.c_str(), outcome.results.size(), outcome.results.size() > 1 ? "s" : "", groups,
+            groups > 1 ? "s" : "", request.ranks_per_sample,
+            request.ranks_per_sample > 1 ? "s" : "", mean, sd, table.c_str());
+        return status;
+      },
+      ExitStatus::failure);
+  return outcome;
+}
+
+}  // namespace phistar::app
