@@ -19,6 +19,8 @@ phistar_serial_test(test_dem_system SOURCES unit/test_dem_system.cpp LIBS ${ENGI
 phistar_serial_test(test_statistics SOURCES unit/test_statistics.cpp LIBS ${ENGINE_LIBS})
 phistar_serial_test(test_job SOURCES unit/test_job.cpp LIBS phistar_io)
 phistar_serial_test(test_partition SOURCES unit/test_partition.cpp LIBS phistar_decomposition)
+phistar_serial_test(test_checkpoint_file SOURCES unit/test_checkpoint_file.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
+phistar_serial_test(test_sample_result SOURCES unit/test_sample_result.cpp LIBS phistar_app)
 phistar_serial_test(test_h5md SOURCES unit/test_h5md.cpp LIBS phistar_io HDF5::HDF5 MPI::MPI_C)
 
 phistar_mpi_test(test_mpi_communicator RANKS 2 SOURCES mpi/test_communicator.cpp mpi/mpi_main.cpp

@@ -140,12 +140,22 @@ check "a checkpoint of a different job is not used: the sample starts again" \
   "grep -q 'made by a different job' '$work/g2.log' && ! grep -q 'continuing from' '$work/g2.log' && grep -q 'LS growth' '$work/g2.log'"
 check "the rejected checkpoints are set aside, and the new run's own are not deleted because of them" \
   "[ \$(ls '$work/g/sample-0000/' | grep -c '\.rejected\$') -ge 2 ] && grep -q 'checkpoint  at' '$work/g2.log' && ! grep -q ' 0.00 MB' '$work/g2.log'"
-old="$(dirname "$0")/../data/checkpoint_format3"  # a checkpoint of the format before the stiffness continuation
+old="$(dirname "$0")/../data/checkpoints/format3"  # a checkpoint of the format before the stiffness continuation
 mkdir -p "$work/f3/sample-0000" && cp "$old/checkpoint-000000009004.h5" "$work/f3/sample-0000/"
 "$phistar" run "$old/job.toml" -o "$work/f3" > "$work/f3.log" 2>&1; rc=$?
 check "a format-3 checkpoint (no stiffness stages) is continued to the end" \
   "[ $rc -eq 0 ] && grep -q 'continuing from checkpoint-000000009004.h5' '$work/f3.log' && grep -q '\"equilibrated\": true' '$work/f3/sample-0000/result.json'"
 check "an equilibrated sample keeps no checkpoint" "! ls '$work/f3/sample-0000/' | grep -q checkpoint"
+# Formats 4 and 5, made by the phistar of their day at the time cap of a run of the same job: continued, they
+# end bitwise on a fresh run of the current phistar (the physics has not changed since they were made).
+fixtures="$(dirname "$0")/../data/checkpoints"
+"$phistar" run "$fixtures/format5/job.toml" -o "$work/fresh" > "$work/fresh.log" 2>&1
+for f in 4 5; do
+  mkdir -p "$work/f$f/sample-0000" && cp "$fixtures/format$f/checkpoint-000000009454.h5" "$work/f$f/sample-0000/"
+  "$mpiexec" -n 2 "$phistar" run "$fixtures/format$f/job.toml" -o "$work/f$f" > "$work/f$f.log" 2>&1; rc=$?
+  check "a format-$f checkpoint is continued on 2 ranks, bitwise to a fresh run's end" \
+    "[ $rc -eq 0 ] && grep -q 'continuing from checkpoint-000000009454.h5' '$work/f$f.log' && h5diff --exclude-path /parameters '$(final fresh)' '$(final f$f)' > /dev/null"
+done
 "$phistar" run "$work/job.toml" -o "$work/nothing-here" --resume 2> "$work/r.err"; rc=$?
 check "--resume with nothing to continue exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'holds no earlier run' '$work/r.err'"
 exit $fail

@@ -12,6 +12,7 @@
 
 #include "h5md_file.hpp"
 #include "ls/seeding.hpp"
+#include "provenance.hpp"
 
 namespace fs = std::filesystem;
 using namespace phistar;
@@ -143,4 +144,30 @@ TEST(StateFile, AnOutputDirectoryWithoutTheSpaceIsRefusedUpFront) {
     EXPECT_NE(std::string(e.what()).find("are needed"), std::string::npos) << e.what();
   }
   EXPECT_THROW(io::check_writable("/nonexistent-dir/x.h5"), std::runtime_error);
+}
+
+TEST(StateFile, CarriesTheProvenanceOfTheCodeThatWroteItAndReadsAnyOther) {
+  // This build's by default: a 40-digit revision (or "unknown" outside git) and the flags.
+  const std::string mine = temp_path("provenance.h5");
+  io::write_state_file(mine, sample_file());
+  const io::StateFile here = io::read_state_file(mine);
+  EXPECT_EQ(here.provenance.version, io::this_build().version);
+  EXPECT_EQ(here.provenance.revision, io::this_build().revision);
+  EXPECT_EQ(here.provenance.dirty, io::this_build().dirty);
+  EXPECT_EQ(here.provenance.build_flags, io::this_build().build_flags);
+  EXPECT_TRUE(here.provenance.revision == "unknown" || here.provenance.revision.size() == 40);
+  EXPECT_NE(here.provenance.build_flags.find("-ffp-contract=off"), std::string::npos);
+  // A file of another revision reads the same, and says which.
+  io::StateFile other = sample_file();
+  other.provenance = {"9.9.9", std::string(40, 'a'), true, "another compiler"};
+  const std::string theirs = temp_path("provenance_other.h5");
+  io::write_state_file(theirs, other);
+  const io::StateFile read = io::read_state_file(theirs);
+  EXPECT_EQ(read.provenance.version, "9.9.9");
+  EXPECT_EQ(read.provenance.revision, std::string(40, 'a'));
+  EXPECT_TRUE(read.provenance.dirty);
+  EXPECT_EQ(read.provenance.build_flags, "another compiler");
+  EXPECT_TRUE(read.state.position == here.state.position);
+  std::remove(mine.c_str());
+  std::remove(theirs.c_str());
 }
