@@ -391,6 +391,10 @@ TableSpec dem_table() {
           "max_strain_rate", +[](Job& j) -> double& { return j.dem.options.max_strain_rate; },
           above(0, 1), "1/τ", "cap of |ε̇|"),
       number(
+          "initial_velocity_scale",
+          +[](Job& j) -> double& { return j.dem.options.initial_velocity_scale; }, closed(0, 10),
+          "", "the seed's thermal velocities × this at the start (0: from rest, the paper's)"),
+      number(
           "force_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.force; },
           above(0, 1), "P⟨d⟩²", "max net force on a non-rattler"),
       number(
