@@ -119,6 +119,9 @@ TEST(ResolvedJob, AboveKappa1e4TheCompactionStartsWithAContinuationFrom1e4Unless
             0.0);  // direct
   EXPECT_EQ(job("stiffness = 1e5\ncontinuation_start = 3e3\n").dem_options().continuation_start,
             3e3);
+  EXPECT_EQ(job("initial_velocity_scale = 0.5\n").dem_options().initial_velocity_scale, 0.5);
+  EXPECT_EQ(job("").dem_options().initial_velocity_scale, 0.0);  // from rest by default
+  EXPECT_THROW(job("initial_velocity_scale = -1\n"), io::JobError);
   const io::Job resolved = io::parse_job(job("stiffness = 1e5\n").to_toml(), "resolved.toml");
   EXPECT_EQ(resolved.dem_options().continuation_start, 1e4);  // the resolved job says what ran
 }
