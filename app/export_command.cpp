@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: MIT
 #include "export_command.hpp"
-#include "exit_status.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +7,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "exit_status.hpp"
 #include "h5md_file.hpp"
+#include "provenance.hpp"
 #include "text_file.hpp"
 
 namespace phistar::app {
@@ -28,7 +29,9 @@ std::string extended_xyz(const io::StateFile& f) {
   std::ostringstream o;
   o << s.size() << "\n";
   o << "Lattice=\"" << g17(L[0]) << " 0 0 0 " << g17(L[1]) << " 0 0 0 " << g17(L[2]) << "\" "
-    << "Properties=species:I:1:pos:R:3:radius:R:1:id:I:1:velo:R:3 pbc=\"T T T\"";
+    << "Properties=species:I:1:pos:R:3:radius:R:1:id:I:1:velo:R:3 pbc=\"T T T\" "
+    << "phistar_revision=" << io::this_build().revision
+    << " state_revision=" << f.provenance.revision;
   for (const auto& [name, value] : f.observables) o << " " << name << "=" << g17(value);
   o << "\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -51,7 +54,8 @@ std::string lammps_data(const io::StateFile& f, const std::string& source) {
   // every grain
   const double density = 6.0 / (std::numbers::pi * d_min * d_min * d_min);
   std::ostringstream o;
-  o << "LAMMPS data file from phistar (" << source << "), atom_style sphere\n\n"
+  o << "LAMMPS data file from phistar " << io::describe(io::this_build()) << " (" << source
+    << ", written by " << io::describe(f.provenance) << "), atom_style sphere\n\n"
     << s.size() << " atoms\n"
     << types << " atom types\n\n"
     << "0 " << g17(L[0]) << " xlo xhi\n0 " << g17(L[1]) << " ylo yhi\n0 " << g17(L[2])

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "seed_command.hpp"
-#include "exit_status.hpp"
 
 #include <cstdio>
 #include <exception>
 #include <vector>
 
+#include "exit_status.hpp"
 #include "h5md_file.hpp"
 #include "job.hpp"
 #include "job_error.hpp"

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "xdmf.hpp"
 
+#include "provenance.hpp"
+
 #include "text_file.hpp"
 
 #include <filesystem>
@@ -25,7 +27,9 @@ void write_xdmf_sidecar(const std::string& xdmf_path, const std::string& h5_path
   };
   std::ostringstream o;
   o.precision(17);
-  o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n "
+  o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<!-- written by phistar "
+    << describe(this_build())
+    << " -->\n<Xdmf Version=\"3.0\">\n "
        "<Domain>\n"
     << "  <Grid Name=\"grains\" GridType=\"Uniform\">\n"
     << "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
