@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-/// phistar: the command line. Subcommands map one to one onto the stages of PROTOCOL.md; each
+/// phistar: the command line. Subcommands map one to one onto the stages of docs/protocol.md; each
 /// returns the process status (0 done, 2 bad input, 1 failure).
 #include <CLI/CLI.hpp>
 

@@ -16,6 +16,7 @@ bench=${BENCH:-build/bench/bench_dem}
 out=$(mktemp -d /tmp/phistar_concurrent.XXXXXX)
 trap 'rm -rf "$out"' EXIT
 
+figures=()
 rate() { grep '^bench_dem' | grep -o '[0-9.e+]* particle-steps/s' | head -1 | cut -d' ' -f1; }
 for ((r = 1; r <= rounds; ++r)); do
   solo=$("$bench" "${args[@]}" | rate)
@@ -27,4 +28,8 @@ for ((r = 1; r <= rounds; ++r)); do
     line+=$(awk -v v="$v" -v s="$solo" 'BEGIN { printf " %.2f (%.0f%%)", v / 1e6, 100 * v / s }')
   done
   echo "$line"
+  figures+=("round${r}_alone=$solo")
+  for ((c = 1; c <= copies; ++c)); do figures+=("round${r}_copy$c=$(rate < "$out/copy$c")"); done
 done
+/usr/bin/env python3 "$(dirname "$0")/record.py" concurrent --command "bench/concurrent.sh $*" \
+  --note "particle-steps/s of one bench_dem alone, then of each of the copies run at once" "${figures[@]}"

@@ -53,3 +53,9 @@ EOF
     done
   done
 done
+# The record: how many samples equilibrated, of how many.
+total=$(find "$out" -path '*/sample-*/result.json' | wc -l)
+equilibrated=$(grep -l '"equilibrated": true' $(find "$out" -path '*/sample-*/result.json') 2> /dev/null | wc -l)
+/usr/bin/env python3 "$(dirname "$0")/record.py" convergence_matrix --command "bench/convergence_matrix.sh $*" \
+  --note "samples of one size and 1:3 mixtures, Phi1 0.45-0.70, kappa 1e3-1e5, default DEM settings" \
+  "samples=$total" "equilibrated=$equilibrated"

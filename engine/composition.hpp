@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /// Species of a sphere assembly: diameter and count per species, sorted by diameter so that species
-/// 0 is the smallest (the length unit d of PROTOCOL.md §3). Masses follow the same material
+/// 0 is the smallest (the length unit d of docs/protocol.md §3). Masses follow the same material
 /// density: m ∝ d³, with the smallest grain of mass 1. The binary helper turns (N, p, D/d) into
 /// (N1, N2) by rounding N2 = pN / (p + (1 − p)(D/d)³) to the nearest integer, which reproduces
 /// every N2 of the paper's Table 1.

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-"""Finite-size scaling of phistar series (PROTOCOL.md §5) and the paper's Table 1 and Figure 3.
+"""Finite-size scaling of phistar series (docs/protocol.md §5) and the paper's Table 1 and Figure 3.
 
     /usr/bin/python3 jobs/fss.py OUTDIR... -o REPORT/
 
@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.optimize import curve_fit  # noqa: E402
 
-# PROTOCOL.md §7, Table 1: code → (p, N, M, ⟨Φ*⟩, ΔΦ*)
+# docs/protocol.md §7, Table 1: code → (p, N, M, ⟨Φ*⟩, ΔΦ*)
 PAPER = {
     "A00": (0.0, 4000, 5, 0.637, 0.001), "A01": (0.0, 4000, 5, 0.6423, 0.0004),
     "C00": (0.0, 1372, 10, 0.636, 0.0012), "C01": (0.0, 1372, 8, 0.636, 0.001),
@@ -40,7 +40,7 @@ PAPER = {
     "E20": (0.7, 352, 40, 0.7143, 2e-3),
 }
 # The paper's long-agitation series: a different protocol (more ordered / denser states), so they are tabled but
-# kept out of the N-scaling fits and Figure 3, which are of the fast-assembly limit (PROTOCOL.md §2).
+# kept out of the N-scaling fits and Figure 3, which are of the fast-assembly limit (docs/protocol.md §2).
 LONG_AGITATION = {"A01", "B11", "C11", "B21", "D21"}
 OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
 MONO_SHIFT = 0.09

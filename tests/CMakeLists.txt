@@ -82,6 +82,11 @@ if(PHISTAR_SYSTEM_PYTHON)
            ${MPIEXEC_EXECUTABLE} ${PHISTAR_SYSTEM_PYTHON})
   set_tests_properties(cli_export PROPERTIES LABELS "integration;mpi;tools" TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # docs/performance.md is what bench/performance_report.py makes of bench/records/.
+  add_test(NAME doc_performance COMMAND bash -c "\"$1\" \"$2\" -o - | diff -u \"$3\" -" doc_performance
+           ${PHISTAR_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/bench/performance_report.py
+           ${PROJECT_SOURCE_DIR}/docs/performance.md)
+  set_tests_properties(doc_performance PROPERTIES LABELS "style" TIMEOUT 60)
   add_test(NAME tool_figure COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_figure.py)
   set_tests_properties(tool_figure PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 else()

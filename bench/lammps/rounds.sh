@@ -20,6 +20,7 @@ rate() { grep -o '[0-9.e+]* particle-steps/s' | head -1 | cut -d' ' -f1; }
 [ -r "$datadir/b2916.data" ] || "$bench" --steps 10000 --lammps-data "$datadir/b2916.data" > /dev/null
 [ -r "$datadir/b34992.data" ] || "$bench" --steps 2000 --replicate 2 2 3 --lammps-data "$datadir/b34992.data" > /dev/null
 
+figures=()
 for ((r = 1; r <= rounds; ++r)); do
   p1=$("$bench" --steps 10000 | grep '^bench_dem' | rate)
   p2=$("$mpirun" -np 2 "$bench" --steps 10000 | grep '^bench_dem' | rate)
@@ -29,9 +30,14 @@ for ((r = 1; r <= rounds; ++r)); do
   q2=$("$mpirun" -np 2 "$bench" --steps 2000 --replicate 2 2 3 | grep '^bench_dem' | rate)
   m1=$("$here/run.sh" "$datadir/b34992.data" 2000 1 | grep '^lammps' | rate)
   m2=$("$here/run.sh" "$datadir/b34992.data" 2000 2 | grep '^lammps' | rate)
+  figures+=("round${r}_phistar_2916_1r=$p1" "round${r}_phistar_2916_2r=$p2" "round${r}_lammps_2916_1r=$l1"
+            "round${r}_lammps_2916_2r=$l2" "round${r}_phistar_35k_1r=$q1" "round${r}_phistar_35k_2r=$q2"
+            "round${r}_lammps_35k_1r=$m1" "round${r}_lammps_35k_2r=$m2")
   awk -v r="$r" -v p1="$p1" -v p2="$p2" -v l1="$l1" -v l2="$l2" -v q1="$q1" -v q2="$q2" -v m1="$m1" -v m2="$m2" 'BEGIN {
     printf "round %d (M particle-steps/s, phistar / LAMMPS): 2916 1r %.2f / %.2f (%.2fx)  2r %.2f / %.2f (%.2fx)  ", r,
            p1 / 1e6, l1 / 1e6, p1 / l1, p2 / 1e6, l2 / 1e6, p2 / l2
     printf "35k 1r %.2f / %.2f (%.2fx)  2r %.2f / %.2f (%.2fx)  2-rank efficiency at 35k: phistar %.0f%%, LAMMPS %.0f%%\n",
            q1 / 1e6, m1 / 1e6, q1 / m1, q2 / 1e6, m2 / 1e6, q2 / m2, 100 * q2 / (2 * q1), 100 * m2 / (2 * m1) }'
 done
+/usr/bin/env python3 "$here/../record.py" lammps_rounds --command "bench/lammps/rounds.sh $rounds" \
+  --note "particle-steps/s of phistar (bench_dem) and LAMMPS on the same grains, per round" "${figures[@]}"

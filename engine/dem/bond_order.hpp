@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-/// Bond-orientational order of a packing (PROTOCOL.md §4): Steinhardt's global Q6 and the fraction
-/// of crystal-like grains by ten Wolde–Frenkel connections. Thresholds (documented choices, as in
-/// the literature):
+/// Bond-orientational order of a packing (docs/protocol.md §4): Steinhardt's global Q6 and the
+/// fraction of crystal-like grains by ten Wolde–Frenkel connections. Thresholds (documented
+/// choices, as in the literature):
 ///  - bond: two grains closer than r_i + r_j + 0.2 d_min (1.2 d for one size, about the first
 ///  minimum of g(r));
 ///  - local q6m(i) = mean of Y6m over i's bonds; a bond is a "connection" when the normalised

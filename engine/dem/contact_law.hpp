@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-/// Frictionless normal contact laws of the DEM stage (PROTOCOL.md §3), as small evaluators: the
-/// pair loop lives elsewhere. Elastic part: linear f = k_n h, or Hertz f = (2/3) Ẽ √R_eff h^{3/2}.
-/// Viscous part: c·ḣ with c a fraction ζ (default 1, critical) of 2√(m_eff k), k the contact's
-/// (tangent) stiffness, so that a binary collision has restitution ≈ 0. Tensile viscous forces: by
-/// default (tensile_viscous = true) the viscous term may make the total force attractive while the
-/// grains overlap, as in the paper's model: a critically damped binary collision then ends with the
-/// overlap decaying to zero and no rebound — restitution 0. Clipping the force at 0 instead (a
-/// contact may stop pushing but never pull) lets the pair leave when k h = −c ḣ, with restitution
-/// e^{−2} ≈ 0.135 for the linear law at ζ = 1 and ≈ 0.12 for Hertz (both measured in
+/// Frictionless normal contact laws of the DEM stage (docs/protocol.md §3), as small evaluators:
+/// the pair loop lives elsewhere. Elastic part: linear f = k_n h, or Hertz f = (2/3) Ẽ √R_eff
+/// h^{3/2}. Viscous part: c·ḣ with c a fraction ζ (default 1, critical) of 2√(m_eff k), k the
+/// contact's (tangent) stiffness, so that a binary collision has restitution ≈ 0. Tensile viscous
+/// forces: by default (tensile_viscous = true) the viscous term may make the total force attractive
+/// while the grains overlap, as in the paper's model: a critically damped binary collision then
+/// ends with the overlap decaying to zero and no rebound — restitution 0. Clipping the force at 0
+/// instead (a contact may stop pushing but never pull) lets the pair leave when k h = −c ḣ, with
+/// restitution e^{−2} ≈ 0.135 for the linear law at ζ = 1 and ≈ 0.12 for Hertz (both measured in
 /// tests/unit/test_dem_contact.cpp). Equilibrium states are unaffected either way: velocities,
 /// hence viscous forces, vanish there.
 #pragma once

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// The force-carrying contact network of a DEM state: touching pairs (overlap h > 0) of the owned
 /// grains, and the rattlers — grains with fewer than 4 contacts among non-rattlers, removed until
-/// none is left (PROTOCOL.md §4). That set is the complement of the network's 4-core, which is
+/// none is left (docs/protocol.md §4). That set is the complement of the network's 4-core, which is
 /// unique, so neither the order of removal nor the split of the grains over ranks changes it: each
 /// rank sweeps its grains, the ghosts' flags are refreshed, and the sweeps repeat until no rank
 /// changes (a removal can make a rattler of a grain on another rank). Collective (Domain calls).

@@ -86,8 +86,8 @@ std::string non_finite_report(const DemParticles& p, std::size_t limit = 50);
 /// order.
 HardSphereState state_of(const std::vector<GrainRecord>& grains, const Vec3& lengths);
 
-/// Owned grains and cubic cell from a seeded hard-sphere state (units of PROTOCOL.md §3, masses ∝
-/// d³).
+/// Owned grains and cubic cell from a seeded hard-sphere state (units of docs/protocol.md §3,
+/// masses ∝ d³).
 DemParticles particles_from(const HardSphereState& state, PeriodicCell& cell);
 /// The same in an orthorhombic cell of the given lengths (positions in [0, L_a) along each axis;
 /// state.box unused).

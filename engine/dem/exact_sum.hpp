@@ -5,7 +5,7 @@
 /// quantum of 2⁻⁶³ (its integer part and its fraction truncated at 2⁻⁶³, both exact operations but
 /// the one truncation) and then added as a 128-bit integer. Integer addition is associative, so any
 /// split of the grains over ranks and any reduction tree gives the same bits — the heart of
-/// decomposition-independent trajectories (DESIGN.md §4). to_fixed's range: |term|, |sum| < 2⁶³
+/// decomposition-independent trajectories (ARCHITECTURE.md). to_fixed's range: |term|, |sum| < 2⁶³
 /// ≈ 9.2e18; resolution 1.1e−19 (absolute); two hardware conversions per term (the compiler's
 /// generic double →
 /// __int128 conversion is a library call). A term that is not finite or is out of range throws

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 /// Radial distribution function of one species with itself, g_ss(r) — for mixtures the large–large
-/// g22(r), a segregation indicator (PROTOCOL.md §4): a first peak at r = D above a random mixture's
-/// means large grains cluster. Ordered pairs (each pair twice) of species-s grains at minimum-image
-/// distance r, normalised by the ideal-gas count N_s ρ_s ΔV_shell. Bins of 0.02 D up to min(2.5 D,
-/// L_min / 2), D the species' diameter. Every rank gathers the species' positions (N_s small: the
-/// large grains), counts its own grains' pairs, and the integer counts are summed: the same g on
-/// any rank count. Collective; cost O(N_s² / ranks).
+/// g22(r), a segregation indicator (docs/protocol.md §4): a first peak at r = D above a random
+/// mixture's means large grains cluster. Ordered pairs (each pair twice) of species-s grains at
+/// minimum-image distance r, normalised by the ideal-gas count N_s ρ_s ΔV_shell. Bins of 0.02 D up
+/// to min(2.5 D, L_min / 2), D the species' diameter. Every rank gathers the species' positions
+/// (N_s small: the large grains), counts its own grains' pairs, and the integer counts are summed:
+/// the same g on any rank count. Collective; cost O(N_s² / ranks).
 #pragma once
 
 #include <vector>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-/// Contact-network statistics of an equilibrium state (PROTOCOL.md §4, the paper's Tables 2 and 3),
-/// as partial sums per rank reduced through the Domain: counts are exact integers, force moments
-/// and tensors are fixed-point sums (each pair counted once, by the owner of its lower-gid grain),
-/// so the results are the same bits for any number of ranks. Species are numbered from 0 (smallest)
-/// here; outputs label them 1, 2, … . Force-carrying contacts are touching pairs between two
-/// non-rattlers (contact_network.hpp). At equilibrium their forces are ≥ 0 (velocities vanish);
+/// Contact-network statistics of an equilibrium state (docs/protocol.md §4, the paper's Tables 2
+/// and 3), as partial sums per rank reduced through the Domain: counts are exact integers, force
+/// moments and tensors are fixed-point sums (each pair counted once, by the owner of its lower-gid
+/// grain), so the results are the same bits for any number of ranks. Species are numbered from 0
+/// (smallest) here; outputs label them 1, 2, … . Force-carrying contacts are touching pairs between
+/// two non-rattlers (contact_network.hpp). At equilibrium their forces are ≥ 0 (velocities vanish);
 /// before it, the tensile viscous term can make one negative: it is still counted, and falls in the
 /// histogram's first bin. Collective.
 #pragma once
@@ -34,7 +34,8 @@ struct NetworkStatistics {
   std::vector<std::int64_t>
       family;  ///< [i·S + j], i ≤ j: force-carrying contacts of family ij (each once)
   std::vector<double> force_mean;  ///< [i·S + j], i ≤ j: mean force of family ij, in P d_min²
-  std::vector<double> force_width;  ///< [i·S + j], i ≤ j: std / mean of family ij (PROTOCOL.md §4)
+  std::vector<double>
+      force_width;  ///< [i·S + j], i ≤ j: std / mean of family ij (docs/protocol.md §4)
   /// [i·S + j], i ≤ j: √⟨f²⟩ / ⟨f⟩ = √(1 + width²). The paper's Table 3 "F2" columns match this
   /// second-moment ratio (e.g. B10: std/mean 0.85 here ↔ 1.32 there, √(1 + 0.85²) = 1.31), so both
   /// are reported.

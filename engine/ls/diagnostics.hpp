@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// Checks on a hard-sphere configuration that need no dynamics: the smallest surface gap (overlap
-/// test of PROTOCOL.md §8) and the distances to the nearest neighbours, by a cell grid in O(N).
+/// test of docs/protocol.md §8) and the distances to the nearest neighbours, by a cell grid in
+/// O(N).
 #pragma once
 
 #include <vector>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-/// Initial placement (PROTOCOL.md §2 stage 1): random sequential addition (RSA) or an FCC lattice,
-/// plus Maxwell–Boltzmann velocities at kT = 1 with zero total momentum. RSA places the largest
-/// species first (small grains fill the gaps; the reverse order fails much earlier), tries uniform
-/// positions against a cell grid sized by the largest diameter, and gives up after a bounded number
-/// of consecutive failures — RSA jams near Φ ≈ 0.38 for one size, so a high Φ0 is an input error,
-/// not a hang.
+/// Initial placement (docs/protocol.md §2 stage 1): random sequential addition (RSA) or an FCC
+/// lattice, plus Maxwell–Boltzmann velocities at kT = 1 with zero total momentum. RSA places the
+/// largest species first (small grains fill the gaps; the reverse order fails much earlier), tries
+/// uniform positions against a cell grid sized by the largest diameter, and gives up after a
+/// bounded number of consecutive failures — RSA jams near Φ ≈ 0.38 for one size, so a high Φ0 is an
+/// input error, not a hang.
 #pragma once
 
 #include <cstdint>

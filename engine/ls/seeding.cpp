@@ -102,7 +102,7 @@ SeedReport run_seeding(const SeedSpec& spec) {
       gamma *= std::pow(n / target, 1.0 / alpha);
     }
   }
-  // Units of PROTOCOL.md §3: smallest diameter 1, kT = 1 for the small-grain mass.
+  // Units of docs/protocol.md §3: smallest diameter 1, kT = 1 for the small-grain mass.
   double dmin = best.state.diameter[0];
   for (double d : best.state.diameter) dmin = std::min(dmin, d);
   best.state.scale_lengths(1.0 / dmin);

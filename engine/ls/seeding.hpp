@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-/// The seeding stage end to end (PROTOCOL.md §2, stages 1–2): placement, then agitation by elastic
-/// event-driven dynamics — mixing at fixed Φ for a number of collisions per grain, or
+/// The seeding stage end to end (docs/protocol.md §2, stages 1–2): placement, then agitation by
+/// elastic event-driven dynamics — mixing at fixed Φ for a number of collisions per grain, or
 /// Lubachevsky–Stillinger growth from Φ0 to exactly Φ1 at a growth rate γ, or LS growth whose γ is
 /// chosen to land on a target number of collisions.
 ///
 /// Choosing γ: n_coll ≈ c/γ (c ≈ 5 for growth to Φ ≈ 0.6–0.7). We start from γ = c/n_target, then
 /// iterate γ ← γ · n_achieved / n_target (n ∝ 1/γ) from the *same* placement until n lands within
 /// the tolerance or the iteration cap; the run closest to the target is kept and its γ reported.
-/// Typically 2–4 runs. The result is in the units of PROTOCOL.md §3: smallest diameter 1, kT = 1
-/// with m_min = 1.
+/// Typically 2–4 runs. The result is in the units of docs/protocol.md §3: smallest diameter 1, kT =
+/// 1 with m_min = 1.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The binary helper reproduces every (N, p) → N2 of the paper's Table 1 (PROTOCOL.md §7).
+// The binary helper reproduces every (N, p) → N2 of the paper's Table 1 (docs/protocol.md §7).
 #include <gtest/gtest.h>
 
 #include <cmath>

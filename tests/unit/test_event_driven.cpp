@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Physical oracles of the event-driven stage (PROTOCOL.md §8): conservation in elastic runs, no
-// overlap, Carnahan–Starling pressure, LS ending exactly at Φ1, and more collisions for slower
+// Physical oracles of the event-driven stage (docs/protocol.md §8): conservation in elastic runs,
+// no overlap, Carnahan–Starling pressure, LS ending exactly at Φ1, and more collisions for slower
 // growth.
 #include <gtest/gtest.h>
 

@@ -136,7 +136,7 @@ TEST(ResolvedJob, ExplicitSpeciesAreSortedAndNormalised) {
 }
 
 TEST(Job, EveryPaperJobParsesWithItsSeriesSize) {
-  // M of PROTOCOL.md §7 Table 1 for the series written so far.
+  // M of docs/protocol.md §7 Table 1 for the series written so far.
   const std::map<std::string, std::int64_t> table1 = {
       {"A00", 5}, {"A01", 5},  {"C00", 10}, {"C01", 8},  {"B10", 5},
       {"B11", 5}, {"C10", 10}, {"C11", 10}, {"D10", 20}, {"B20", 5},

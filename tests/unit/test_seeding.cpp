@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The seeding stage end to end: reproducible per (seed, sample), independent samples, target
-// collisions met, output in the units of PROTOCOL.md §3.
+// collisions met, output in the units of docs/protocol.md §3.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Contact-network statistics (PROTOCOL.md §4) against oracles:
+// Contact-network statistics (docs/protocol.md §4) against oracles:
 //  - an FCC crystal equilibrated under P: z = 12, no rattler, every force P(d − h)²/(2√2) (width
 //  0), fabric I/3,
 //    stress from the contacts = the controller's stress = P, Σ_l f_kl / P = 12 f / P, N_c − 3(N' −
@@ -104,7 +104,7 @@ TEST(Statistics, BinaryIdentitiesHold) {
   EXPECT_EQ(st.family[0 * 2 + 1], st.contact_ends[0 * 2 + 1]);
   EXPECT_EQ(2 * st.contacts,
             st.contact_ends[0] + st.contact_ends[1] + st.contact_ends[2] + st.contact_ends[3]);
-  // PROTOCOL.md §4: z* = [N1 (z11 + z12) + N2 (z21 + z22)] / (N − rattlers).
+  // docs/protocol.md §4: z* = [N1 (z11 + z12) + N2 (z21 + z22)] / (N − rattlers).
   const double formula =
       (st.grains[0] * (st.z(0, 0) + st.z(0, 1)) + st.grains[1] * (st.z(1, 0) + st.z(1, 1))) /
       static_cast<double>(st.grains_total() - st.rattlers_total());
