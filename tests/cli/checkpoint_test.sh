@@ -13,36 +13,8 @@ mpiexec=$2
 source "$(dirname "$0")/lib.sh"
 
 write_job() {  # $1 file, $2 checkpoint_steps, $3 trajectory_steps
-  cat > "$1" <<JOB
-[job]
-seed = 3
-[system]
-n = 600
-large_fraction = 0.5
-size_ratio = 3.0
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.62
-growth_rate = 0.05
-[dem]
-stiffness = 1e4
-max_time = 40
-progress_interval = 2
-settle_drift = 0.05         # the settling drag switches on at 1 τ (ΔΦ ≤ 0.01 per τ at the rate cap): checkpoints carry it
-phi_drift_window = 1
-# A stiffness continuation 1e3 → 1e4 whose second stage begins once the loose criteria below hold (the packing
-# jammed, ~10 τ) and whose ramp outlasts the cap: the checkpoints after it hold a stage history and a κ in motion.
-continuation_start = 1e3
-continuation_ramp = 100
-force_tolerance = 1
-stress_tolerance = 0.5
-kinetic_tolerance = 1
-phi_drift_tolerance = 1
-[output]
-checkpoint_steps = $2
-trajectory_steps = $3
-JOB
+  sed -e "s/^checkpoint_steps = 1$/checkpoint_steps = $2/" -e "s/^trajectory_steps = 1500$/trajectory_steps = $3/" \
+    "$fixtures/cli_checkpoint.toml" > "$1"
 }
 write_job "$work/job.toml" 1 1500
 write_job "$work/plain.toml" 0 0
@@ -148,11 +120,11 @@ check "a format-3 checkpoint (no stiffness stages) is continued to the end" \
 check "an equilibrated sample keeps no checkpoint" "! ls '$work/f3/sample-0000/' | grep -q checkpoint"
 # Formats 4 and 5, made by the phistar of their day at the time cap of a run of the same job: continued, they
 # end bitwise on a fresh run of the current phistar (the physics has not changed since they were made).
-fixtures="$(dirname "$0")/../data/checkpoints"
-"$phistar" run "$fixtures/format5/job.toml" -o "$work/fresh" > "$work/fresh.log" 2>&1
+formats="$(dirname "$0")/../data/checkpoints"
+"$phistar" run "$formats/format5/job.toml" -o "$work/fresh" > "$work/fresh.log" 2>&1
 for f in 4 5; do
-  mkdir -p "$work/f$f/sample-0000" && cp "$fixtures/format$f/checkpoint-000000009454.h5" "$work/f$f/sample-0000/"
-  "$mpiexec" -n 2 "$phistar" run "$fixtures/format$f/job.toml" -o "$work/f$f" > "$work/f$f.log" 2>&1; rc=$?
+  mkdir -p "$work/f$f/sample-0000" && cp "$formats/format$f/checkpoint-000000009454.h5" "$work/f$f/sample-0000/"
+  "$mpiexec" -n 2 "$phistar" run "$formats/format$f/job.toml" -o "$work/f$f" > "$work/f$f.log" 2>&1; rc=$?
   check "a format-$f checkpoint is continued on 2 ranks, bitwise to a fresh run's end" \
     "[ $rc -eq 0 ] && grep -q 'continuing from checkpoint-000000009454.h5' '$work/f$f.log' && h5diff --exclude-path /parameters '$(final fresh)' '$(final f$f)' > /dev/null"
 done

@@ -35,17 +35,7 @@ check "check prints the resolved job" "[ $rc -eq 0 ] && grep -q 'n_large = 104' 
 "$phistar" check "$work/resolved.toml" > "$work/resolved2.toml"
 check "resolved job is a valid job, and a fixed point" "cmp -s '$work/resolved.toml' '$work/resolved2.toml'"
 
-cat > "$work/tiny.toml" <<'JOB'
-[system]
-n = 256
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.58
-growth_rate = 0.05
-[dem]
-stiffness = 1e4
-JOB
+cp "$fixtures/cli_tiny.toml" "$work/tiny.toml"
 "$phistar" run "$work/tiny.toml" -o "$work/run" > "$work/run.txt"; rc=$?
 check "run equilibrates and exits 0" "[ $rc -eq 0 ]"
 check "run prints Phi*, z* and rattlers" "grep -q 'Phi\* = .*z\* = .*rattlers = ' '$work/run.txt'"

@@ -9,24 +9,7 @@ mpiexec=$2
 python=$3
 source "$(dirname "$0")/lib.sh"
 
-cat > "$work/job.toml" <<'JOB'
-[job]
-seed = 2
-[system]
-n = 400
-large_fraction = 0.5
-size_ratio = 3.0
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.6
-growth_rate = 0.05
-[dem]
-max_time = 12
-progress_interval = 4
-[output]
-trajectory_steps = 2000
-JOB
+cp "$fixtures/cli_export.toml" "$work/job.toml"
 "$mpiexec" -n 2 "$phistar" run "$work/job.toml" -o "$work/o" > "$work/o.log" 2>&1
 final="$work/o/sample-0000/final.h5"
 check "the 2-rank run wrote final.h5 and final.xdmf" "[ -s '$final' ] && [ -s '$work/o/sample-0000/final.xdmf' ]"

@@ -4,3 +4,4 @@ work=${PHISTAR_TEST_WORK:-$(mktemp -d)}
 [ -n "${PHISTAR_TEST_WORK:-}" ] || trap 'rm -rf "$work"' EXIT
 fail=0
 check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+fixtures=$(cd "$(dirname "${BASH_SOURCE[0]}")/../data/jobs" && pwd)  # the job files of these checks

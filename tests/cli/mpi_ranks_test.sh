@@ -10,24 +10,7 @@ mpiexec=$2
 source "$(dirname "$0")/lib.sh"
 
 write_job() {  # $1 file, $2 partition
-  cat > "$1" <<JOB
-[job]
-seed = 11
-[system]
-n = 500
-large_fraction = 0.5
-size_ratio = 3.0
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.62
-growth_rate = 0.05
-[dem]
-stiffness = 1e4
-max_time = 15
-progress_interval = 5
-partition = "$2"
-JOB
+  sed "s/^partition = \"grid\"/partition = \"$2\"/" "$fixtures/cli_ranks.toml" > "$1"
 }
 write_job "$work/grid.toml" grid
 write_job "$work/metis.toml" metis

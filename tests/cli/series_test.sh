@@ -8,23 +8,7 @@ phistar=$1
 mpiexec=$2
 source "$(dirname "$0")/lib.sh"
 
-cat > "$work/job.toml" <<'JOB'
-[job]
-seed = 5
-[system]
-n = 256
-[placement]
-phi = 0.05
-[agitation]
-phi = 0.58
-growth_rate = 0.05
-[dem]
-max_time = 15
-progress_interval = 5
-time_step_fraction = 0.02   # ~1.3 s per sample: long enough for the kill below to land inside one
-[series]
-samples = 3
-JOB
+cp "$fixtures/cli_series.toml" "$work/job.toml"
 columns() { cut -d, -f1-3 "$1"; }  # sample, equilibrated, phi_star (wall times differ between runs)
 
 "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log"; rc=$?
