@@ -14,15 +14,19 @@ enum class ExitStatus : int {
 
 constexpr int code(ExitStatus s) { return static_cast<int>(s); }
 
-/// The status of several: a failure or bad input wins over a cap, a cap over done.
-inline ExitStatus worst(ExitStatus a, ExitStatus b) {
-  auto rank = [](ExitStatus s) {
-    return s == ExitStatus::ok          ? 0
-           : s == ExitStatus::capped    ? 1
-           : s == ExitStatus::bad_input ? 2
-                                        : 3;
-  };
-  return rank(a) >= rank(b) ? a : b;
+/// How bad a status is: done < capped < bad input < failure.
+constexpr int severity(ExitStatus s) {
+  return s == ExitStatus::ok ? 0 : s == ExitStatus::capped ? 1 : s == ExitStatus::bad_input ? 2 : 3;
+}
+constexpr ExitStatus of_severity(int level) {
+  constexpr ExitStatus by_level[] = {ExitStatus::ok, ExitStatus::capped, ExitStatus::bad_input,
+                                     ExitStatus::failure};
+  return by_level[level];
+}
+
+/// The status of several: a failure wins over bad input, bad input over a cap, a cap over done.
+constexpr ExitStatus worst(ExitStatus a, ExitStatus b) {
+  return severity(a) >= severity(b) ? a : b;
 }
 
 }  // namespace phistar::app

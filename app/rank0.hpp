@@ -22,6 +22,13 @@ inline ExitStatus shared_status(const decomposition::Communicator& comm, ExitSta
   return static_cast<ExitStatus>(s);
 }
 
+/// Rank 0's yes or no, on every rank.
+inline bool shared_flag(const decomposition::Communicator& comm, bool flag) {
+  std::int32_t f = flag ? 1 : 0;
+  comm.broadcast(std::span<std::int32_t>(&f, 1));
+  return f != 0;
+}
+
 /// Runs `attempt` (returning nothing, or an ExitStatus) on rank 0; an exception there gives
 /// `on_error`. Every rank returns rank 0's status.
 template <typename Attempt>

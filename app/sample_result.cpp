@@ -12,9 +12,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-/// A field's place besides result.json: a column of series.csv, or absent from the result.json of
-/// older versions (read as its default).
-enum Column : unsigned { kResultOnly = 0, kSeries = 1, kSince2026_12_19 = 2 };
+/// A field's place besides result.json: a column of series.csv; or metadata that the result.json of
+/// some older version lacks (read as its default, so that a finished sample is kept).
+enum Column : unsigned { kResultOnly = 0, kSeries = 1, kOptional = 2 };
 
 // The keys of each type, in the order result.json writes them: one list per type, walked by the
 // writer, the reader and the table.
@@ -23,7 +23,7 @@ requires std::is_same_v<std::remove_const_t<R>, SampleResult>
 void fields(R& r, V&& v) {
   v("job", r.job);
   v("sample", r.sample);
-  v("system", r.system);
+  v("system", r.system, kOptional);
   v("phi_star", r.phi_star, kSeries);
   v("z", r.z);
   v("z_star", r.z_star);
@@ -31,16 +31,16 @@ void fields(R& r, V&& v) {
   v("equilibrated", r.equilibrated);
   v("steps", r.steps, kSeries);
   v("tau", r.tau, kSeries);
-  v("settled_since_tau", r.settled_since_tau);
-  v("stiffness_stages", r.stiffness_stages);
+  v("settled_since_tau", r.settled_since_tau, kOptional);
+  v("stiffness_stages", r.stiffness_stages, kOptional);
   v("wall_seconds", r.wall_seconds, kSeries);
-  v("ranks", r.ranks);
-  v("partition", r.partition);
-  v("stress_scale", r.stress_scale, kSince2026_12_19);
-  v("criteria", r.criteria);
+  v("ranks", r.ranks, kOptional);
+  v("partition", r.partition, kOptional);
+  v("stress_scale", r.stress_scale, kOptional);
+  v("criteria", r.criteria, kOptional);
   v("seed", r.seed, kSeries);
   v("statistics", r.statistics, kSeries);
-  v("provenance", r.provenance, kSince2026_12_19);
+  v("provenance", r.provenance, kOptional);
 }
 template <typename R, typename V>
 requires std::is_same_v<std::remove_const_t<R>, SampleResult::System>
@@ -127,7 +127,7 @@ struct Reader {
   const Json& j;
   template <typename T>
   void operator()(const char* key, T& x, unsigned column = kResultOnly) const {
-    if ((column & kSince2026_12_19) && !j.contains(key)) return;
+    if ((column & kOptional) && !j.contains(key)) return;
     decode(j.at(key), x);
   }
 };
@@ -156,12 +156,11 @@ void decode(const Json& j, T& x) {
 /// numbers, the statistics' columns).
 struct SeriesColumns {
   std::vector<std::pair<std::string, double>>& out;
-  bool marked = false;  ///< inside a structure that is itself in the table
   template <typename T>
   void operator()(const char* key, const T& x, unsigned column = kResultOnly) const {
     if (!(column & kSeries)) return;
     if constexpr (Structured<const T>) {
-      fields(x, SeriesColumns{out, true});
+      fields(x, SeriesColumns{out});
     } else if constexpr (std::is_same_v<T, Json>) {
       for (auto& c : statistics_series_columns(x)) out.push_back(std::move(c));
     } else if constexpr (std::is_arithmetic_v<T>) {

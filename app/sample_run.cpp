@@ -50,14 +50,19 @@ ExitStatus start_sample(const io::Job& job, const fs::path& dir, std::uint64_t s
     s.wall_before = s.restart->checkpoint.wall_seconds;
     return ExitStatus::ok;
   }
-  const ExitStatus status = rank0_try(comm, [&] {  // the serial LS stage
-    const int seeded = seed_stage(job, sample, s.seed);
-    if (seeded == 0) {
-      print_sample_header(job, sample, comm.size(), "", nullptr);
-      print_seed_summary(job, s.seed);
-    }
-    return seeded == 0 ? ExitStatus::ok : ExitStatus::bad_input;
-  });
+  // The serial LS stage: an error traced to a job key is bad input (seed_stage reports it at its
+  // line), anything else a failure.
+  const ExitStatus status = rank0_try(
+      comm,
+      [&] {
+        const int seeded = seed_stage(job, sample, s.seed);
+        if (seeded == 0) {
+          print_sample_header(job, sample, comm.size(), "", nullptr);
+          print_seed_summary(job, s.seed);
+        }
+        return seeded == 0 ? ExitStatus::ok : ExitStatus::bad_input;
+      },
+      ExitStatus::failure);
   s.summary = {s.seed.packing_fraction, s.seed.collisions_per_particle, s.seed.growth_rate};
   return status;
 }
@@ -116,9 +121,7 @@ class CheckpointClock {
         (out_.checkpoint_minutes > 0.0 && seconds_since(last_) >= 60.0 * out_.checkpoint_minutes) ||
         (out_.checkpoint_steps > 0 &&
          steps - last_steps_ >= static_cast<std::uint64_t>(out_.checkpoint_steps));
-    std::int32_t due = mine ? 1 : 0;
-    comm.broadcast(std::span<std::int32_t>(&due, 1));
-    return due != 0;
+    return shared_flag(comm, mine);
   }
   void taken(std::uint64_t steps) { last_ = Clock::now(), last_steps_ = steps; }
 

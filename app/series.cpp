@@ -28,17 +28,24 @@ namespace fs = std::filesystem;
 enum class SampleState { absent, finished, capped };
 
 SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, SampleResult& r) {
+  std::ifstream in(dir / io::kResult);
+  if (!in) return SampleState::absent;
+  std::string why;
   try {
-    std::ifstream in(dir / io::kResult);
-    if (!in) return SampleState::absent;
     r = SampleResult::from_json(nlohmann::ordered_json::parse(in));
-    if (r.sample != sample) return SampleState::absent;
     const io::StateFile f = io::read_state_file((dir / io::kFinalState).string());
-    if (f.observables.at("packing_fraction") != r.phi_star) return SampleState::absent;
-    return r.equilibrated || r.tau >= cap ? SampleState::finished : SampleState::capped;
-  } catch (const std::exception&) {
-    return SampleState::absent;
+    if (r.sample != sample)
+      why = "it names sample " + std::to_string(r.sample);
+    else if (f.observables.at("packing_fraction") != r.phi_star)
+      why = "final.h5 has another Phi*";
+    else
+      return r.equilibrated || r.tau >= cap ? SampleState::finished : SampleState::capped;
+  } catch (const std::exception& e) {
+    why = e.what();
   }
+  std::printf("phistar run: %s: not a finished sample (%s): it is run again\n",
+              (dir / io::kResult).c_str(), why.c_str());
+  return SampleState::absent;
 }
 
 /// Rank 0 of the sample's group: whether it is kept; if not, its folder made ready (created, room
@@ -101,9 +108,7 @@ SeriesOutcome run_series(const io::Job& job, const fs::path& outdir,
       failure = ready;
       break;
     }
-    std::int32_t keep = kept ? 1 : 0;
-    comm.broadcast(std::span<std::int32_t>(&keep, 1));
-    if (!keep) {
+    if (!shared_flag(comm, kept)) {
       SampleOutcome o = run_sample(job, dir, k, comm);
       const ExitStatus status = shared_status(comm, o.status);  // rank 0's: it writes
       if (status != ExitStatus::ok && status != ExitStatus::capped) {
@@ -115,8 +120,7 @@ SeriesOutcome run_series(const io::Job& job, const fs::path& outdir,
     if (comm.rank() == 0) mine += result.to_json().dump() + "\n";
   }
   // Every group reaches this point: the worst failure wins, then rank 0 collects the results.
-  failure =
-      static_cast<ExitStatus>(static_cast<int>(world.max(static_cast<double>(code(failure)))));
+  failure = of_severity(static_cast<int>(world.max(static_cast<double>(severity(failure)))));
   if (failure != ExitStatus::ok) {
     outcome.status = failure;
     return outcome;

@@ -14,6 +14,15 @@ namespace {
 const char* const kSweepColumns[] = {"phi_star", "z_star", "rattler_fraction", "tau",
                                      "wall_seconds"};
 
+/// A CSV field: quoted (its quotes doubled) when it holds a comma or a quote, e.g. a swept
+/// `dem.stress = [1, 1, 1]`.
+std::string field(const std::string& text) {
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -86,12 +95,12 @@ std::string series_csv(const std::vector<SampleResult>& results) {
 std::string sweep_csv(const std::vector<io::Job>& jobs,
                       const std::vector<std::vector<SampleResult>>& series) {
   std::string out;
-  for (const auto& v : jobs.front().sweep) out += v.key + ",";
+  for (const auto& v : jobs.front().sweep) out += field(v.key) + ",";
   out += "samples,equilibrated";
   for (const char* c : kSweepColumns) out += std::string(",") + c + "_mean," + c + "_std";
   out += ",folder,git_revision\n";
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    for (const auto& v : jobs[j].sweep) out += v.value + ",";
+    for (const auto& v : jobs[j].sweep) out += field(v.value) + ",";
     std::size_t eq = 0;
     for (const auto& r : series[j]) eq += r.equilibrated;
     out += std::to_string(series[j].size()) + "," + std::to_string(eq);
@@ -99,7 +108,7 @@ std::string sweep_csv(const std::vector<io::Job>& jobs,
       const auto [m, sd] = mean_std(series[j], c);
       out += "," + number(m) + "," + number(sd);
     }
-    out += "," + jobs[j].sweep_label + "," + revisions(series[j]) + "\n";
+    out += "," + field(jobs[j].sweep_label) + "," + revisions(series[j]) + "\n";
   }
   return out;
 }

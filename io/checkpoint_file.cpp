@@ -147,10 +147,18 @@ Checkpoint read_checkpoint(const std::string& path, std::uint64_t first, std::ui
     for (std::size_t k = 0; k < stages.size(); k += 3)
       s.stages.push_back({stages[k], stages[k + 1], static_cast<std::uint64_t>(stages[k + 2])});
   }
-  if (r.format < 6 && !s.stages.empty()) {
+  if (r.format < 6) {
+    const auto& o = parse_job(f.job_text, path + ":/parameters/job").dem.options;
+    // Before format 6 the prescribed stresses were absolute (the unit was 1, not the smallest of
+    // them): a state made under others than (1, …) cannot go on under today's meaning.
+    if (const double scale = engine::dem::stress_scale(o.target_stress); scale != 1.0)
+      throw std::runtime_error("made when [dem] stress was absolute (format " +
+                               std::to_string(r.format) + ", smallest stress " +
+                               std::to_string(scale) +
+                               " ≠ 1): this phistar measures stresses in units of it");
     // Formats 4–5 stored a Hertz level as Ẽ^{2/3}, rounded: a stage within round-off of the job's
     // κ is at the job's κ (else its equilibrium would begin one more, spurious, stage).
-    const double level = parse_job(f.job_text, path + ":/parameters/job").dem.options.law.level();
+    const double level = o.law.level();
     for (auto& st : s.stages)
       if (std::abs(st.level / level - 1.0) < 1e-12) st.level = level;
   }

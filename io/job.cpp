@@ -94,7 +94,7 @@ class TableReader final : public RuleContext {
   }
 
   KeyValue value(const KeySpec& k, const toml::node& n) const {
-    const std::string what = " (" + k.meaning + ")";
+    const std::string what = " (" + k.meaning + (k.unit.empty() ? "" : ", in " + k.unit) + ")";
     switch (k.type) {
       case KeyType::number: {
         double v;

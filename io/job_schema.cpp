@@ -81,7 +81,10 @@ KeySpec choice(std::string name, std::vector<std::pair<std::string, E>> options,
   };
   k.set = [field, options](Job& j, const KeyValue& v) {
     for (const auto& [text, value] : options)
-      if (text == std::get<std::string>(v)) field(j) = value;
+      if (text == std::get<std::string>(v)) {
+        field(j) = value;
+        return;
+      }
   };
   k.default_text = x.default_text, k.shown = x.shown, k.trajectory = x.trajectory;
   return k;
@@ -377,7 +380,10 @@ TableSpec dem_table() {
           "neighbour-list skin (≥ 0.2: the bond-order statistics use the lists)"),
       number(
           "active_skin", +[](Job& j) -> double& { return j.dem.options.active_skin; }, above(0, 5),
-          "d_min", "gap below which a listed pair enters the force kernel (speed only)"),
+          "d_min",
+          "gap below which a listed pair enters the force kernel (speed only: the same bits for "
+          "any value)",
+          kOutputOnly),
       number(
           "relaxation_time", +[](Job& j) -> double& { return j.dem.options.relaxation_time; },
           above(0, 1e3), "τ", "stress-controller time τ_c"),
@@ -491,6 +497,13 @@ std::string type_name(const KeySpec& k) {
   return "";
 }
 
+/// A Markdown table cell: its '|' escaped (|σ/σ* − 1| would split the row).
+std::string cell(std::string text) {
+  for (std::size_t at = 0; (at = text.find('|', at)) != std::string::npos; at += 2)
+    text.replace(at, 1, "\\|");
+  return text;
+}
+
 std::string value_text(const KeyValue& v) {
   if (const double* d = std::get_if<double>(&v)) return fmt(*d);
   if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
@@ -557,12 +570,9 @@ std::string job_keys_markdown() {
     for (const KeySpec& k : t.keys) {
       std::string def = k.default_text;
       if (def.empty()) def = "`" + value_text(k.get(defaults)) + "`";
-      std::string allowed = allowed_text(k);
-      for (std::size_t at = 0; (at = allowed.find('|', at)) != std::string::npos; at += 2)
-        allowed.replace(at, 1, "\\|");
-      out << "| `" << k.name << "` | " << type_name(k) << " | " << def << " | "
-          << (k.unit.empty() ? "–" : k.unit) << " | " << allowed << " | "
-          << (k.trajectory ? "yes" : "no") << " | " << k.meaning << " |\n";
+      out << "| `" << k.name << "` | " << type_name(k) << " | " << cell(def) << " | "
+          << (k.unit.empty() ? "–" : cell(k.unit)) << " | " << cell(allowed_text(k)) << " | "
+          << (k.trajectory ? "yes" : "no") << " | " << cell(k.meaning) << " |\n";
     }
   }
   out << "\n## [sweep]\n\n"

@@ -77,8 +77,8 @@ struct NetworkStatistics {
 };
 
 /// Statistics of the state; `sensitivity` (if given) receives Σ_l f_kl / P for each owned grain (0
-/// for rattlers), with P the mean prescribed stress. Ghost velocities must be current (they enter
-/// the viscous force).
+/// for rattlers), forces in units of `pressure` (a DemSystem passes 1: its stress scale, the
+/// smallest prescribed stress). Ghost velocities must be current (they enter the viscous force).
 NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& cell,
                                      const NeighbourList& list, const ContactLaw& law,
                                      double pressure, Domain& domain,

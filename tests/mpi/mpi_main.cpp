@@ -7,8 +7,11 @@
 // tests/style/check_mpi_tests.sh enforces it.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <memory>
+#include <span>
 
 #include "communicator.hpp"
 
@@ -95,6 +98,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   ::testing::InitGoogleTest(&argc, argv);
+  // The ranks must run the same tests in the same order (their collectives pair up): one shuffle
+  // seed for all, rank 0's. One XML report, rank 0's.
+  if (GTEST_FLAG_GET(shuffle)) {
+    std::int32_t seed = GTEST_FLAG_GET(random_seed);
+    if (seed == 0) seed = static_cast<std::int32_t>(std::time(nullptr) % 99999) + 1;
+    world.broadcast(std::span<std::int32_t>(&seed, 1));
+    GTEST_FLAG_SET(random_seed, seed);
+  }
+  if (world.rank() != 0) GTEST_FLAG_SET(output, "");
   auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
   std::unique_ptr<::testing::TestEventListener> inner(
       listeners.Release(listeners.default_result_printer()));

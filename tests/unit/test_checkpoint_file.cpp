@@ -67,6 +67,21 @@ TEST(CheckpointFile, CheckpointsOfEarlierFormatsReadBackWhole) {
   }
 }
 
+TEST(CheckpointFile, ACheckpointMadeWhenStressesWereAbsoluteIsNotContinuedUnderTheirNewMeaning) {
+  // The phistar of e022301 (format 5) ran the format-5 fixture's job with stress = [2, 2, 2]: it
+  // meant 2 in the unit of κ; today P = 2 is the unit. Its state cannot go on: refused, saying why.
+  try {
+    io::read_checkpoint(
+        phistar::testing::fixture("checkpoints/format5_absolute_stress/checkpoint-000000009454.h5")
+            .string());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("[dem] stress was absolute (format 5, smallest stress 2"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 namespace {
 
 /// A settling drag that switches on at the first full window, and a stiffness continuation whose

@@ -63,7 +63,7 @@ TEST(SampleResult, WritesAndReadsBackTheSameValuesAndText) {
 }
 
 TEST(SampleResult, AMissingOrMistypedKeyIsAnError) {
-  for (const char* key : {"phi_star", "statistics", "criteria", "stiffness_stages"}) {
+  for (const char* key : {"phi_star", "statistics", "steps", "seed", "equilibrated"}) {
     nlohmann::ordered_json j = old_result();
     j.erase(key);
     EXPECT_THROW(SampleResult::from_json(j), std::exception) << key;
@@ -74,6 +74,15 @@ TEST(SampleResult, AMissingOrMistypedKeyIsAnError) {
   j = old_result();
   j["stiffness_stages"] = 3;
   EXPECT_THROW(SampleResult::from_json(j), std::exception);
+  // Metadata some older version lacked reads as its default: the sample is kept, not redone.
+  j = old_result();
+  for (const char* key :
+       {"system", "settled_since_tau", "stiffness_stages", "ranks", "partition", "criteria"})
+    j.erase(key);
+  const SampleResult r = SampleResult::from_json(j);
+  EXPECT_EQ(r.phi_star, old_result().at("phi_star").get<double>());
+  EXPECT_TRUE(r.stiffness_stages.empty());
+  EXPECT_EQ(r.partition, "");
 }
 
 TEST(SampleResult, SeriesColumnsAreTheMarkedFieldsThenTheStatistics) {
@@ -108,4 +117,18 @@ TEST(SampleResult, SeriesColumnsAreTheMarkedFieldsThenTheStatistics) {
   const auto [m, s] = app::mean_std({r, other}, "phi_star");
   EXPECT_NEAR(m, r.phi_star + 0.001, 1e-15);
   EXPECT_NEAR(s, 0.002 / std::sqrt(2.0), 1e-12);
+}
+
+TEST(SeriesTables, SweepCsvQuotesAValueThatHoldsAComma) {
+  io::Job job;
+  job.sweep = {{"dem.stress", "[ 1.2, 1, 1 ]"}};
+  job.sweep_label = "stress=[_1.2,_1,_1_]";
+  const SampleResult r = SampleResult::from_json(old_result());
+  const std::string csv = app::sweep_csv({job}, {{r}});
+  std::istringstream lines(csv);
+  std::string header, row;
+  std::getline(lines, header), std::getline(lines, row);
+  EXPECT_EQ(header.rfind("dem.stress,samples,equilibrated,phi_star_mean,", 0), 0u) << header;
+  EXPECT_EQ(row.rfind("\"[ 1.2, 1, 1 ]\",1,1,", 0), 0u) << row;
+  EXPECT_NE(row.find(",\"stress=[_1.2,_1,_1_]\","), std::string::npos) << row;
 }
