@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       "phistar — maximum random packing fraction Φ* of sphere mixtures (Roux, Chevoir & "
       "Toussaint)"};
   cli.set_version_flag("--version", "phistar " + phistar::io::describe(phistar::io::this_build()) +
-                                        "\nbuilt with " + phistar::io::this_build().build_flags);
+                                        "; built with " + phistar::io::this_build().build_flags);
   cli.require_subcommand(1);
 
   std::string job, output;
