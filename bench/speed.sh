@@ -20,7 +20,8 @@ for b in "$build" $baseline; do
   [ -x "$b/bench/bench_dem" ] && [ -x "$b/bench/bench_ls" ] || { echo "$0: no $b/bench/bench_{dem,ls}" >&2; exit 2; }
 done
 lammps=yes
-"$here/lammps/run.sh" 2>&1 | grep -q usage || lammps=no
+# (run.sh without arguments prints its usage and fails: pipefail must not count that as "no LAMMPS")
+{ "$here/lammps/run.sh" 2>&1 || true; } | grep -q usage || lammps=no
 command -v lmp > /dev/null || command -v lmp_serial > /dev/null || command -v lmp_mpi > /dev/null || lammps=no
 datadir=$(mktemp -d /tmp/phistar_speed.XXXXXX)
 trap 'rm -rf "$datadir"' EXIT
