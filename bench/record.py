@@ -55,7 +55,7 @@ def main(argv):
     p.add_argument("--command", required=True)
     p.add_argument("--note", default="")
     p.add_argument("figures", nargs="*", help="KEY=VALUE")
-    a = p.parse_args(argv)
+    a = p.parse_intermixed_args(argv)  # (figures may follow the options)
     figures = {}
     for kv in a.figures:
         if "=" not in kv:

@@ -29,7 +29,7 @@ results=$datadir/results.txt
 
 rate() { grep -o '[0-9.e+]* particle-steps/s' | head -1 | cut -d' ' -f1; }
 lsrate() { grep -o 'rate=[0-9.]*' | head -1 | cut -d= -f2; }
-record() { echo "$1 $2" >> "$results"; }  # figure value
+record() { echo "$1 $2" >> "$results"; echo "  $1 $2"; }  # figure value (kept, and in the log)
 dem() {  # tag build ranks N-args steps
   local out
   if [ "$3" = 1 ]; then out=$("$2/bench/bench_dem" --steps "$5" $4); else out=$("$mpirun" -np "$3" "$2/bench/bench_dem" --steps "$5" $4); fi
