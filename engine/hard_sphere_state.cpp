@@ -13,6 +13,7 @@ double HardSphereState::packing_fraction() const {
 }
 
 std::vector<double> HardSphereState::masses() const {
+  if (diameter.empty()) return {};  // a rank that starts with no grains
   const double dmin = *std::min_element(diameter.begin(), diameter.end());
   std::vector<double> m(diameter.size());
   for (std::size_t i = 0; i < m.size(); ++i) {

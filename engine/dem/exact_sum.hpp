@@ -20,7 +20,12 @@
 
 namespace phistar::engine::dem {
 
-__extension__ typedef __int128 FixedPoint;  // GCC/Clang extension: 128-bit integer
+// GCC/Clang extension: 128-bit integers. The sums are kept unsigned, so that their arithmetic is
+// modulo 2¹²⁸ (signed overflow would be undefined behaviour): a two's-complement sum whose final
+// value is in range is exact even where a partial sum or a block's product wrapped, and from_fixed
+// reads the bits back as signed (a modular conversion since C++20).
+__extension__ typedef unsigned __int128 FixedPoint;
+__extension__ typedef __int128 SignedFixedPoint;
 
 inline constexpr double kFixedScale = 18446744073709551616.0;  // 2^64: one unit of the integer part
 inline constexpr double kFractionScale = 9223372036854775808.0;  // 2^63
@@ -49,7 +54,9 @@ inline FixedPoint to_fixed(double x) {
          static_cast<FixedPoint>(v.low) * 2;
 }
 
-inline double from_fixed(FixedPoint v) { return static_cast<double>(v) / kFixedScale; }
+inline double from_fixed(FixedPoint v) {
+  return static_cast<double>(static_cast<SignedFixedPoint>(v)) / kFixedScale;
+}
 
 /// A coarser exact sum for columns whose scale is known beforehand (the per-pair terms of the DEM
 /// kernel): each term is truncated to the quantum 2⁻ᵉ (one conversion to a 64-bit integer instead

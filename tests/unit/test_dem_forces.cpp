@@ -87,6 +87,31 @@ TEST(ExactSum, ScaledSumsAreExactIntegersOfTheTruncatedTerms) {
             kScaledMaxExponent);  // no contacts yet: the finest quantum
 }
 
+// The sums are modular (unsigned 128-bit arithmetic), so a partial sum beyond the range — here a
+// block of 128 terms near 2⁵⁵ quanta of 2⁷, whose product by the unit is ≈ 2¹³³ — wraps without
+// undefined behaviour, and a total back in range comes out exact, whatever the order. (With a
+// signed sum this is the overflow that UBSan reports.)
+TEST(ExactSum, PartialSumsBeyondTheRangeWrapAndCancelExactly) {
+  const double big = 0.9 * std::ldexp(1.0, kScaledBits - kScaledMinExponent);
+  std::vector<double> up(128, big), down(128, -big);
+  const std::vector<double> small = {1.5, -0.25};
+  FixedPoint sum = 0, reversed = 0;
+  std::uint64_t over = 0;
+  add_scaled(up.data(), up.size(), kScaledMinExponent, sum, over);
+  add_scaled(down.data(), down.size(), kScaledMinExponent, sum, over);
+  for (double x : small) sum += to_fixed(x);
+  for (double x : small) reversed += to_fixed(x);
+  add_scaled(down.data(), down.size(), kScaledMinExponent, reversed, over);
+  add_scaled(up.data(), up.size(), kScaledMinExponent, reversed, over);
+  EXPECT_EQ(over, 0u);
+  EXPECT_EQ(from_fixed(sum), 1.25);
+  EXPECT_TRUE(sum == reversed);
+  FixedPoint negative = to_fixed(-3.0);
+  EXPECT_EQ(from_fixed(negative), -3.0);
+  negative += to_fixed(3.0);
+  EXPECT_TRUE(negative == 0);
+}
+
 TEST(NeighbourList, CompleteAndSortedByGid) {
   PeriodicCell cell;
   DemParticles p = particles_from(dense_binary(), cell);
