@@ -1,19 +1,24 @@
 // SPDX-License-Identifier: MIT
 #include "h5md_file.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <span>
 #include <stdexcept>
 #include <vector>
 
+#include "hdf5_errors.hpp"
 #include "hdf5_handle.hpp"
 #include "mpi_handle.hpp"
 #include "provenance.hpp"
+#include "state_validation.hpp"
 
 namespace phistar::io {
 
@@ -147,6 +152,9 @@ hsize_t extent(hid_t set, int rank, const std::string& path, const std::string& 
   if (H5Sget_simple_extent_ndims(space) != rank)
     throw std::runtime_error(file_name + ": " + path + " has the wrong rank");
   H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (rank == 2 && dims[1] != 3)
+    throw std::runtime_error(file_name + ": " + path + " has " + std::to_string(dims[1]) +
+                             " columns, 3 expected");
   return dims[0];
 }
 
@@ -221,7 +229,12 @@ std::vector<T> read_rows(hid_t file, const std::string& path, hid_t mem_type, hs
   if (H5Sget_simple_extent_ndims(space) != rank)
     throw std::runtime_error(file_name + ": " + path + " has the wrong rank");
   H5Sget_simple_extent_dims(space, dims, nullptr);
-  if (dims[0] != total) throw std::runtime_error(file_name + ": " + path + " has the wrong length");
+  if (dims[0] != total)
+    throw std::runtime_error(file_name + ": " + path + " has " + std::to_string(dims[0]) +
+                             " rows for " + std::to_string(total) + " grains");
+  if (rank == 2 && dims[1] != 3)  // the per-grain vectors: [N][3]
+    throw std::runtime_error(file_name + ": " + path + " has " + std::to_string(dims[1]) +
+                             " columns, 3 expected");
   const hsize_t cols = rank == 2 ? dims[1] : 1;
   std::vector<T> v(static_cast<std::size_t>(count * cols));
   if (count == 0) return v;
@@ -269,8 +282,16 @@ void check_writable(const std::string& path, std::uint64_t bytes) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw std::runtime_error(path + ": output directory " + dir.string() + " does not exist");
-  if (access(dir.c_str(), W_OK) != 0)
-    throw std::runtime_error(path + ": output directory " + dir.string() + " is not writable");
+  if (fs::is_directory(path, ec))
+    throw std::runtime_error(path + ": is a directory; a file name is meant here");
+  // Creating a file is the test (access() says yes to root on a read-only mount or /proc).
+  const fs::path probe = dir / (".phistar-probe-" + std::to_string(getpid()));
+  const int fd = open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0)
+    throw std::runtime_error(path + ": cannot create a file in " + dir.string() + ": " +
+                             std::strerror(errno));
+  close(fd);
+  unlink(probe.c_str());
   if (bytes == 0) return;
   const fs::space_info space = fs::space(dir, ec);
   if (ec)
@@ -311,7 +332,8 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     if (values.size() != t.rows)
       throw std::runtime_error(path + ": " + name + " has " + std::to_string(values.size()) +
                                " vectors for " + std::to_string(t.rows) + " grains");
-  bool written = false;
+  std::string error;
+  take_hdf5_errors();  // (what earlier, handled failures left)
   try {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
     Handle dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create transfer list");
@@ -381,15 +403,17 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
                       values.data(), t);
     }
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + tmp);
-    written = true;
-  } catch (...) {
-    if (t.first) std::remove(tmp.c_str());
-    throw;
+  } catch (const std::exception& e) {  // one line; HDF5's stack into the folder's log
+    error = e.what() + save_hdf5_errors(std::filesystem::absolute(path).parent_path().string());
   }
-  // Every writer has closed the file: the first renames it into place, and no one returns before it
-  // is there.
+  // Every writer has closed the file. They agree on the outcome before anyone renames or returns
+  // (a failure seen by one rank alone, e.g. on a full disk, fails them all alike).
+  if (parallel ? slice->comm->any(!error.empty()) : !error.empty()) {
+    if (t.first) std::remove(tmp.c_str());
+    throw std::runtime_error(error.empty() ? path + ": the write failed on another rank" : error);
+  }
   std::int32_t renamed = 1;
-  if (written && t.first && std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (t.first && std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     renamed = 0;
   }
@@ -494,6 +518,7 @@ StateFile read_state(const std::string& path, hsize_t first, hsize_t count, bool
     else
       f.checkpoint_values[name] = read_vector<double>(file, cp, H5T_NATIVE_DOUBLE, 0, 1, path);
   }
+  validate_state(f, path, first, n);  // before anyone trusts a value of it
   return f;
 }
 }  // namespace
@@ -507,6 +532,11 @@ StateFile read_state_rows(const std::string& path, std::uint64_t first_row, std:
 std::uint64_t state_file_rows(const std::string& path) {
   Reader file(path);
   return grain_rows(file, path);
+}
+
+std::string read_job_text(const std::string& path) {
+  Reader file(path);
+  return read_string_dataset(file, "/parameters/job", path);
 }
 
 }  // namespace phistar::io

@@ -73,9 +73,12 @@ StateFile read_state_file(const std::string& path);
 StateFile read_state_rows(const std::string& path, std::uint64_t first_row, std::uint64_t rows);
 /// Number of grain rows of a state file.
 std::uint64_t state_file_rows(const std::string& path);
+/// The job text (/parameters/job) of a state file alone, nothing validated: which job made it.
+std::string read_job_text(const std::string& path);
 
-/// Throws std::runtime_error with a clear message when a file cannot be created in the directory of
-/// `path`, or when the file system there has fewer than `bytes` bytes free for this user.
+/// Throws std::runtime_error with a clear message when `path` is a directory, when a file cannot
+/// be created in its directory (tried), or when the file system there has fewer than `bytes`
+/// bytes free for this user.
 void check_writable(const std::string& path, std::uint64_t bytes = 0);
 
 }  // namespace phistar::io

@@ -62,7 +62,7 @@ class TableReader final : public RuleContext {
 
   [[noreturn]] void fail(const std::string& key, const std::string& allowed) const override {
     const toml::node* n = t_ ? t_->get(key) : nullptr;
-    throw JobError(job_.file, n ? line_of(key, *n) : line_, dotted(key), n ? render(*n) : "",
+    throw JobError(job_.file, n ? line_of(key, *n) : line_, dotted(key), n ? as_written(*n) : "",
                    allowed);
   }
 
@@ -90,7 +90,13 @@ class TableReader final : public RuleContext {
 
   [[noreturn]] void reject(const std::string& key, const toml::node& n,
                            const std::string& allowed) const {
-    throw JobError(job_.file, line_of(key, n), dotted(key), render(n), allowed);
+    throw JobError(job_.file, line_of(key, n), dotted(key), as_written(n), allowed);
+  }
+
+  /// A value in a message as the user wrote it: a float keeps its decimal point (352.0, not 352).
+  static std::string as_written(const toml::node& n) {
+    const std::string t = render(n);
+    return n.is_floating_point() && t.find_first_of(".eEin") == std::string::npos ? t + ".0" : t;
   }
 
   KeyValue value(const KeySpec& k, const toml::node& n) const {
@@ -111,7 +117,10 @@ class TableReader final : public RuleContext {
       }
       case KeyType::integer: {
         auto i = n.value_exact<std::int64_t>();
-        if (!i) reject(k.name, n, "must be an integer" + what);
+        if (!i)
+          reject(k.name, n,
+                 std::string("must be an integer") +
+                     (n.is_floating_point() ? ", written without a decimal point" : "") + what);
         if (static_cast<double>(*i) < k.lo || static_cast<double>(*i) > k.hi)
           reject(k.name, n, "must be an integer in " + allowed_text(k) + what);
         return *i;

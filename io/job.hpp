@@ -44,6 +44,7 @@ struct AgitationSection {
   double growth_constant = engine::SeedSpec{}.first_guess_c;
   double target_tolerance = engine::SeedSpec{}.target_tolerance;
   std::int64_t max_iterations = engine::SeedSpec{}.max_iterations;
+  std::string target_miss = "warn";  ///< a missed collision target: "warn" or "fail"
   double skin = engine::EdmdOptions{}.skin;
   double dilute_skin = engine::EdmdOptions{}.dilute_skin;
   double temperature_tolerance = engine::EdmdOptions{}.temperature_tolerance;

@@ -141,11 +141,18 @@ void system_rules(Job& job, const RuleContext& c) {
     c.fail("size_ratio", "must exceed 1 when large_fraction > 0");
   try {
     sys.composition = engine::binary_composition(sys.n, sys.size_ratio, sys.large_fraction);
-  } catch (const std::invalid_argument& e) {
-    c.fail("large_fraction", e.what());
+  } catch (const std::invalid_argument& e) {  // the three keys together: name them all
+    c.fail(c.given("size_ratio") ? "size_ratio" : "large_fraction",
+           std::string(e.what()) + " for n = " + std::to_string(sys.n) + ", size_ratio = " +
+               fmt(sys.size_ratio) + ", large_fraction = " + fmt(sys.large_fraction) +
+               ": lower size_ratio or large_fraction, or raise n");
   }
   if (sys.large_fraction > 0.0 && sys.composition.species.size() < 2)
-    c.fail("large_fraction", "rounds to no large grain for n = " + std::to_string(sys.n));
+    c.fail(c.given("size_ratio") ? "size_ratio" : "large_fraction",
+           "N2 = pN / (p + (1 - p)(D/d)^3) rounds to no large grain for n = " +
+               std::to_string(sys.n) + ", size_ratio = " + fmt(sys.size_ratio) +
+               ", large_fraction = " + fmt(sys.large_fraction) +
+               ": raise n or large_fraction, or lower size_ratio");
   const std::int64_t got =
       sys.composition.species.size() > 1 ? sys.composition.species[1].count : 0;
   if (sys.n_large && *sys.n_large != got)
@@ -288,6 +295,12 @@ TableSpec agitation_table() {
       integer(
           "max_iterations", +[](Job& j) -> std::int64_t& { return j.agitation.max_iterations; }, 1,
           50, "", "growth runs allowed to hit the collision target"),
+      choice<std::string>(
+          "target_miss", {{"warn", "warn"}, {"fail", "fail"}},
+          +[](Job& j) -> std::string& { return j.agitation.target_miss; },
+          "when no run lands within target_tolerance: keep the closest run and say so (warn), or "
+          "stop the sample with exit 1 (fail)",
+          {"", [](const Job& j) { return growing(j) && j.agitation.growth_rate == 0.0; }, false}),
       number(
           "skin", +[](Job& j) -> double& { return j.agitation.skin; }, above(0, 5), "d_min",
           "neighbour-shell thickness in smallest diameters"),

@@ -2,6 +2,7 @@
 // Sweeps: a [sweep] table expands one job file into a series per combination of values, each read
 // and validated in full as its own job (job.cpp), and the reading of job files from disk.
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -156,6 +157,9 @@ std::vector<Job> parse_jobs(const std::string& text, const std::string& name) {
 
 namespace {
 std::string read_job_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw JobError(path, 0, "", "", "is a directory, not a job file (TOML)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw JobError(path, 0, "", "", "cannot read the job file");
   std::ostringstream text;

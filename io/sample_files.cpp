@@ -49,12 +49,15 @@ void set_aside(const fs::path& checkpoint) {
 
 void remove_unfinished(const fs::path& dir) {
   std::error_code ec;
-  for (const std::string name : {kFinalState, kTrajectory, kResult, kFinalXdmf})
+  for (const std::string name : {kFinalState, kTrajectory, kResult, kFinalXdmf, kJobFile})
     fs::remove(dir / (name + ".tmp"), ec);
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".tmp" && e.path().filename().string().rfind("checkpoint-", 0) == 0)
       fs::remove(e.path(), ec);
 }
+
+std::uint64_t checkpoint_bytes(std::uint64_t grains) { return 125 * grains + (64u << 10); }
+std::uint64_t final_state_bytes(std::uint64_t grains) { return 190 * grains + (64u << 10); }
 
 std::uint64_t sample_bytes(std::uint64_t grains, double frames) {
   return grains * (190 + 3 * 125) +

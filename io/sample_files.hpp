@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// The files of a run's output folder (docs/output-format.md): OUTDIR/series.csv, sweep.csv, and a
-/// folder per sample, sample-KKKK/, holding final.h5, final.xdmf, result.json, trajectory.h5 and
-/// the checkpoints checkpoint-<steps>.h5 (12 digits, so that names sort by step). Names, listing,
-/// what a killed write leaves behind, and the space a sample needs — no MPI, no HDF5.
+/// folder per sample, sample-KKKK/, holding job.toml, final.h5, final.xdmf, result.json,
+/// trajectory.h5 and the checkpoints checkpoint-<steps>.h5 (12 digits, so that names sort by step).
+/// Names, listing, what a killed write leaves behind, and the space a sample needs — no MPI, no
+/// HDF5.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,7 @@ std::filesystem::path sample_dir(const std::filesystem::path& outdir, std::uint6
 inline constexpr const char* kFinalState = "final.h5";
 inline constexpr const char* kFinalXdmf = "final.xdmf";
 inline constexpr const char* kResult = "result.json";
+inline constexpr const char* kJobFile = "job.toml";  ///< the resolved job the sample was run for
 inline constexpr const char* kTrajectory = "trajectory.h5";
 inline constexpr const char* kSeries = "series.csv";
 inline constexpr const char* kSweep = "sweep.csv";
@@ -40,5 +42,9 @@ void remove_unfinished(const std::filesystem::path& dir);
 /// checkpoints (the two kept and one being written, ~125 B each), plus the trajectory (24 B per
 /// grain a frame) of `frames` frames.
 std::uint64_t sample_bytes(std::uint64_t grains, double frames);
+/// Bytes one checkpoint, or final.h5, of `grains` grains needs (~125 B, ~190 B per grain; a
+/// margin).
+std::uint64_t checkpoint_bytes(std::uint64_t grains);
+std::uint64_t final_state_bytes(std::uint64_t grains);
 
 }  // namespace phistar::io

@@ -93,6 +93,11 @@ engine::dem::DemOptions eventful_options() {
   return o;
 }
 
+/// The job of running_system's grains (a reader checks a file's grains against its job).
+const char* const kJob =
+    "[job]\nseed = 1\n[system]\nn = 300\nsize_ratio = 3.0\nlarge_fraction = 0.5\n"
+    "[placement]\nphi = 0.05\n[agitation]\nphi = 0.66\ngrowth_rate = 0.05\n";
+
 /// A seeded binary mixture compacted for a while: contacts, a running controller, a Φ history, the
 /// drag on, a stage of the continuation begun, and an axis driven at a strain rate.
 DemSystem running_system() {
@@ -130,10 +135,9 @@ TEST(CheckpointFile, TodaysFormatRoundTripsARunningSystemThatContinuesBitForBit)
   ASSERT_GT(dem.stiffness_stages().size(), 1u);
   ASSERT_GE(dem.settled_since(), 0.0);
   const DemSnapshot saved = dem.snapshot(false);
-  const std::string path =
-      write(dem, "phistar_checkpoint_roundtrip.h5",
-            io::checkpoint_shared_part(saved, dem.packing_fraction(), {0.64, 321.0, 0.05}, 12.5, 7,
-                                       "[job]\nseed = 1\n"));
+  const std::string path = write(dem, "phistar_checkpoint_roundtrip.h5",
+                                 io::checkpoint_shared_part(saved, dem.packing_fraction(),
+                                                            {0.64, 321.0, 0.05}, 12.5, 7, kJob));
   const io::Checkpoint c = io::read_checkpoint(path);
   EXPECT_EQ(c.format, io::kCheckpointFormat);
   EXPECT_EQ(c.sample, 7u);
@@ -172,7 +176,7 @@ TEST(CheckpointFile, ADamagedOrForeignCheckpointIsRefusedWithTheReason) {
   DemSystem dem = running_system();
   const DemSnapshot saved = dem.snapshot(false);
   auto shared = [&] {
-    return io::checkpoint_shared_part(saved, dem.packing_fraction(), {}, 0.0, 0, "[job]\n");
+    return io::checkpoint_shared_part(saved, dem.packing_fraction(), {}, 0.0, 0, kJob);
   };
   auto refusal = [](const std::string& path) {
     try {

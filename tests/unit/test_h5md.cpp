@@ -6,6 +6,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,11 +14,17 @@
 #include "h5md_file.hpp"
 #include "ls/seeding.hpp"
 #include "provenance.hpp"
+#include "state_validation.hpp"
 
 namespace fs = std::filesystem;
 using namespace phistar;
 
 namespace {
+// The job of sample_file's grains.
+const char* const kJob =
+    "[job]\nname = \"t\"\n[system]\nn = 300\nsize_ratio = 3.0\nlarge_fraction = 0.5\n"
+    "[placement]\nphi = 0.05\n[agitation]\nphi = 0.5\ngrowth_rate = 0.05\n";
+
 io::StateFile sample_file() {
   engine::SeedSpec spec;
   spec.composition = engine::binary_composition(300, 3.0, 0.5);
@@ -28,7 +35,7 @@ io::StateFile sample_file() {
   f.observables = {{"packing_fraction", r.packing_fraction},
                    {"collisions_per_particle", r.collisions_per_particle},
                    {"reduced_pressure", r.reduced_pressure}};
-  f.job_text = "[job]\nname = \"t\"\n";
+  f.job_text = kJob;  // (a reader checks the grains against the job's composition)
   return f;
 }
 
@@ -170,4 +177,80 @@ TEST(StateFile, CarriesTheProvenanceOfTheCodeThatWroteItAndReadsAnyOther) {
   EXPECT_TRUE(read.state.position == here.state.position);
   std::remove(mine.c_str());
   std::remove(theirs.c_str());
+}
+
+// Every reader validates what it read before anyone uses it: each damage below (those a foreign,
+// corrupt or hand-edited file shows) is refused with the file, the dataset and what is wrong;
+// nothing crashes, nothing is invented. Shapes (e.g. positions stored [N][2]) and the job text
+// are checked the same way by tests/reliability/state_files_test.sh on files made with h5py.
+TEST(StateFile, EveryReaderRefusesAStateItCannotTrust) {
+  const io::StateFile good = sample_file();
+  const std::string path = temp_path("damaged.h5");
+  io::write_state_file(path, good);
+  EXPECT_NO_THROW(io::read_state_file(path));
+  EXPECT_NO_THROW(io::read_state_rows(path, 10, 20));
+  struct Damage {
+    const char* what;
+    const char* dataset;  // expected in the message
+    void (*apply)(io::StateFile&);
+    bool slice_only = false;  // the extra per-grain datasets are read by read_state_rows alone
+  };
+  const Damage damages[] = {
+      {"NaN position", "/particles/all/position",
+       [](io::StateFile& f) { f.state.position[7][1] = std::nan(""); }},
+      {"infinite position", "/particles/all/position",
+       [](io::StateFile& f) { f.state.position[0][0] = INFINITY; }},
+      {"position far outside the box", "/particles/all/position",
+       [](io::StateFile& f) { f.state.position[3][2] = 5.0 * f.state.box; }},
+      {"NaN box", "/particles/all/box/edges", [](io::StateFile& f) { f.state.box = std::nan(""); }},
+      {"zero box", "/particles/all/box/edges", [](io::StateFile& f) { f.state.box = 0.0; }},
+      {"negative diameter", "/particles/all/diameter",
+       [](io::StateFile& f) {
+         for (double& d : f.state.diameter) d = -d;
+       }},
+      {"negative species", "/particles/all/species",
+       [](io::StateFile& f) { f.state.species[5] = -1; }},
+      {"species beyond the job's", "/particles/all/species",
+       [](io::StateFile& f) { f.state.species[5] = 7; }},
+      {"species counts not the job's", "/particles/all/species",
+       [](io::StateFile& f) {
+         for (auto& s : f.state.species) s = 0;
+       }},
+      {"duplicate id", "/particles/all/id",
+       [](io::StateFile& f) { f.state.id[4] = f.state.id[9]; }},
+      {"id out of range", "/particles/all/id", [](io::StateFile& f) { f.state.id[4] = 300; }},
+      {"NaN velocity", "/particles/all/velocity",
+       [](io::StateFile& f) { f.state.velocity[2][0] = std::nan(""); }},
+      {"a grain count that is not the job's", "/particles/all/diameter",
+       [](io::StateFile& f) {
+         f.state.position.pop_back(), f.state.velocity.pop_back(), f.state.diameter.pop_back();
+         f.state.species.pop_back(), f.state.id.pop_back();
+       }},
+      {"no valid job", "/parameters/job", [](io::StateFile& f) { f.job_text = "[job]\n"; }},
+      {"non-finite extra per-grain value", "/particles/all/mass",
+       [](io::StateFile& f) {
+         f.grain_values["mass"].assign(f.state.size(), 1.0);
+         f.grain_values["mass"][1] = std::nan("");
+       },
+       true},
+  };
+  for (const Damage& d : damages) {
+    io::StateFile bad = good;
+    d.apply(bad);
+    io::write_state_file(path, bad);
+    for (int reader = d.slice_only ? 1 : 0; reader < 2; ++reader) {  // whole file, a slice
+      try {
+        if (reader == 0)
+          io::read_state_file(path);
+        else
+          io::read_state_rows(path, 0, bad.state.size());
+        ADD_FAILURE() << d.what << ": accepted";
+      } catch (const io::InvalidStateFile& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(m.rfind(path + ": " + d.dataset + ": ", 0), 0u) << d.what << ": " << m;
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+      }
+    }
+  }
+  std::remove(path.c_str());
 }

@@ -4,6 +4,7 @@
 // round-trips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "job.hpp"
 #include "job_error.hpp"
+#include "job_identity.hpp"
 #include "support/fixtures.hpp"
 
 namespace fs = std::filesystem;
@@ -271,4 +273,32 @@ TEST(Sweep, BadSweepsNameTheirLine) {
               std::string::npos)
         << e.what();
   }
+}
+
+// A sample folder belongs to a job by the restart identity: keys that change a trajectory make
+// another job, named with both values; keys that do not (the name, the series size, max_time,
+// checkpoints) leave it the same; the digest follows the identity alone.
+TEST(JobIdentity, DifferingTrajectoryKeysAreNamedAndOthersIgnored) {
+  const std::string base = phistar::testing::fixture_text("jobs/cli_tiny.toml");
+  const io::Job a = io::parse_job(base, "a.toml");
+  EXPECT_TRUE(io::identity_differences(a, a).empty());
+  const io::Job renamed = io::parse_job(
+      base + "[job]\nname = 'other'\n[series]\nsamples = 9\n[output]\ncheckpoint_steps = 5\n",
+      "b.toml");
+  EXPECT_TRUE(io::identity_differences(a, renamed).empty());
+  EXPECT_EQ(io::identity_digest(a), io::identity_digest(renamed));
+  EXPECT_EQ(io::identity_digest(a).size(), 16u);
+
+  std::string changed = base;
+  changed.replace(changed.find("n = 256"), 7, "n = 300");
+  changed.replace(changed.find("stiffness = 1e4"), 15, "stiffness = 1e3");
+  changed += "[job]\nseed = 11\n";
+  const io::Job b = io::parse_job(changed, "c.toml");
+  const auto differ = io::identity_differences(a, b);
+  ASSERT_EQ(differ.size(), 3u);
+  std::set<std::string> keys;
+  for (const auto& d : differ) keys.insert(d.substr(0, d.find(" = ")));
+  EXPECT_EQ(keys, (std::set<std::string>{"system.n", "dem.stiffness", "job.seed"}));
+  EXPECT_NE(std::find(differ.begin(), differ.end(), "system.n = 256 vs 300"), differ.end());
+  EXPECT_NE(io::identity_digest(a), io::identity_digest(b));
 }
