@@ -378,9 +378,26 @@ double EventDrivenMd::rescale_temperature() {
   return shift;
 }
 
+void EventDrivenMd::set_progress(std::function<void()> report, double seconds) {
+  progress_ = std::move(report), progress_seconds_ = seconds;
+  progress_last_ = std::chrono::steady_clock::now();
+}
+
+void EventDrivenMd::poll_progress() {
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - progress_last_).count() < progress_seconds_) return;
+  progress_last_ = now;
+  progress_();
+}
+
 double EventDrivenMd::run(double t_stop, std::uint64_t max_collisions) {
   const double tol = options_.temperature_tolerance;
+  std::uint32_t since_poll = 0;  // the clock is read every 2¹⁶ events (a few ms)
   while (counters_.collisions < max_collisions) {
+    if (++since_poll == (1u << 16)) {
+      since_poll = 0;
+      if (progress_) poll_progress();
+    }
     const std::size_t i = tree_.top();
     const double t = tree_.time(i);
     if (t > t_stop) {

@@ -22,7 +22,9 @@
 /// momentum.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -67,6 +69,10 @@ class EventDrivenMd {
 
   /// γ = (d d_min/dt) / sqrt(kT0/m_min); 0 for fixed-Φ elastic dynamics.
   void set_growth_rate(double gamma);
+
+  /// `report` is called about every `seconds` of wall time while events run (a progress line);
+  /// it cannot change the dynamics.
+  void set_progress(std::function<void()> report, double seconds);
 
   /// Runs until n more collisions have happened.
   void run_collisions(std::uint64_t n);
@@ -131,7 +137,12 @@ class EventDrivenMd {
   double run(double t_stop, std::uint64_t max_collisions);
   void check_box(double scale) const;
 
+  void poll_progress();
+
   EdmdOptions options_;
+  std::function<void()> progress_;
+  double progress_seconds_ = 0.0;
+  std::chrono::steady_clock::time_point progress_last_{};
   double box_, inv_box_, half_box_;
   std::size_t n_;
   /// Hot per-particle data in one cache line: position valid at the particle's own time t.

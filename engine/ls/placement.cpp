@@ -2,6 +2,7 @@
 #include "ls/placement.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -73,8 +74,13 @@ void fill_species_and_ids(HardSphereState& s, const std::vector<std::int32_t>& s
 
 }  // namespace
 
-HardSphereState place_random(const Composition& c, double phi, Rng& rng,
-                             std::int64_t max_failures) {
+HardSphereState place_random(
+    const Composition& c, double phi, Rng& rng, std::int64_t max_failures,
+    const std::function<void(std::size_t placed, std::uint64_t failed)>& progress,
+    double progress_seconds) {
+  using Clock = std::chrono::steady_clock;
+  auto last = Clock::now();
+  std::uint64_t failed = 0;
   HardSphereState s;
   s.box = box_for_packing_fraction(c, phi);
   if (s.box < 2.0 * c.max_diameter())
@@ -98,6 +104,9 @@ HardSphereState place_random(const Composition& c, double phi, Rng& rng,
         grid.insert(p, i);
         break;
       }
+      if ((++failed & 0xFFFF) == 0 && progress &&
+          std::chrono::duration<double>(Clock::now() - last).count() >= progress_seconds)
+        progress(i, failed), last = Clock::now();
       if (++failures >= max_failures)
         throw PlacementError("random sequential addition jammed: placed " + std::to_string(i) +
                              " of " + std::to_string(species.size()) + " grains before " +

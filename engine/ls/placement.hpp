@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -27,7 +28,12 @@ class PlacementError : public std::runtime_error {
 double box_for_packing_fraction(const Composition& c, double phi);
 
 /// RSA at packing fraction phi; fails after max_failures consecutive rejected tries for one grain.
-HardSphereState place_random(const Composition& c, double phi, Rng& rng, std::int64_t max_failures);
+/// `progress` (if set) is called about every `progress_seconds` of wall time with the grains
+/// placed and the failed tries so far.
+HardSphereState place_random(
+    const Composition& c, double phi, Rng& rng, std::int64_t max_failures,
+    const std::function<void(std::size_t placed, std::uint64_t failed)>& progress = {},
+    double progress_seconds = 10.0);
 
 /// FCC lattice of one species with N = 4n³ sites at packing fraction phi ≤ π/(3√2).
 HardSphereState place_fcc(const Composition& c, double phi);

@@ -23,9 +23,20 @@ struct Agitated {
   double seconds;
 };
 
-Agitated agitate(const HardSphereState& start, const SeedSpec& spec, double gamma) {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Agitated agitate(const HardSphereState& start, const SeedSpec& spec, double gamma, int run) {
   const auto t0 = std::chrono::steady_clock::now();
   EventDrivenMd md(start, spec.edmd);
+  if (spec.progress)
+    md.set_progress(
+        [&] {
+          spec.progress({spec.mode == AgitationMode::mix ? "mixing" : "growth", run,
+                         md.packing_fraction(), md.collisions(), 0, seconds_since(t0)});
+        },
+        spec.progress_seconds);
   const auto n = static_cast<double>(start.size());
   if (spec.mode == AgitationMode::mix) {
     const auto total = static_cast<std::uint64_t>(std::llround(spec.collisions_per_grain * n));
@@ -41,12 +52,9 @@ Agitated agitate(const HardSphereState& start, const SeedSpec& spec, double gamm
     md.reset_virial();
     md.grow_to(spec.phi1);
   }
-  Agitated a{md.state(),
-             md.packing_fraction(),
-             md.collisions_per_particle(),
-             md.reduced_pressure(),
-             md.counters(),
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+  Agitated a{
+      md.state(),    md.packing_fraction(), md.collisions_per_particle(), md.reduced_pressure(),
+      md.counters(), seconds_since(t0)};
   return a;
 }
 
@@ -54,9 +62,16 @@ Agitated agitate(const HardSphereState& start, const SeedSpec& spec, double gamm
 
 HardSphereState place(const SeedSpec& spec) {
   Rng rng(spec.seed, spec.stream);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::function<void(std::size_t, std::uint64_t)> progress;
+  if (spec.progress)
+    progress = [&](std::size_t placed, std::uint64_t failed) {
+      spec.progress({"placement", 0, spec.phi0, placed, failed, seconds_since(t0)});
+    };
   HardSphereState s = spec.placement == PlacementKind::fcc
                           ? place_fcc(spec.composition, spec.phi0)
-                          : place_random(spec.composition, spec.phi0, rng, spec.max_failures);
+                          : place_random(spec.composition, spec.phi0, rng, spec.max_failures,
+                                         progress, spec.progress_seconds);
   assign_velocities(s, rng);
   return s;
 }
@@ -68,7 +83,7 @@ SeedReport run_seeding(const SeedSpec& spec) {
   SeedReport r;
   Agitated best;
   if (spec.mode == AgitationMode::mix || spec.growth_rate > 0.0) {
-    best = agitate(start, spec, spec.growth_rate);
+    best = agitate(start, spec, spec.growth_rate, 1);
     r.growth_rate = spec.mode == AgitationMode::mix ? 0.0 : spec.growth_rate;
   } else {
     const double target = spec.collisions_per_grain;
@@ -80,7 +95,7 @@ SeedReport run_seeding(const SeedSpec& spec) {
       ++r.iterations;
       Agitated a;
       try {
-        a = agitate(start, spec, gamma);
+        a = agitate(start, spec, gamma, it + 1);
       } catch (const JammedError&) {
         // Too fast to reach Φ1 at all: slower growth packs denser before jamming.
         if (it + 1 == spec.max_iterations && best_error == INFINITY) throw;
@@ -101,6 +116,7 @@ SeedReport run_seeding(const SeedSpec& spec) {
       prev_gamma = gamma, prev_n = n;
       gamma *= std::pow(n / target, 1.0 / alpha);
     }
+    r.target_missed = !(best_error <= spec.target_tolerance);
   }
   // Units of docs/protocol.md §3: smallest diameter 1, kT = 1 for the small-grain mass.
   double dmin = best.state.diameter[0];

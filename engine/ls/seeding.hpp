@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "composition.hpp"
 #include "hard_sphere_state.hpp"
@@ -21,6 +22,16 @@ namespace phistar::engine {
 
 enum class PlacementKind { random, fcc };
 enum class AgitationMode { mix, grow };
+
+/// Where a long seeding stage is, for a progress line (SeedSpec::progress).
+struct SeedProgress {
+  const char* phase;        ///< "placement", "growth" or "mixing"
+  int run = 0;              ///< agitation run (1, 2, … in a collision-target search)
+  double phi = 0.0;         ///< packing fraction now
+  std::uint64_t done = 0;   ///< grains placed, or collisions so far in this run
+  std::uint64_t tries = 0;  ///< placement: failed attempts so far
+  double seconds = 0.0;     ///< wall time of this phase so far
+};
 
 struct SeedSpec {
   Composition composition;
@@ -40,6 +51,10 @@ struct SeedSpec {
   /// the paper's series).
   double first_guess_c = 5.0;
   EdmdOptions edmd;
+  /// Called about every progress_seconds of wall time in each phase (none when empty); it must not
+  /// change anything (the stage's result does not depend on it).
+  std::function<void(const SeedProgress&)> progress;
+  double progress_seconds = 10.0;
 };
 
 struct SeedReport {
@@ -50,7 +65,10 @@ struct SeedReport {
       0.0;                   ///< collision-virial Z over the measuring window (see seeding.cpp)
   double growth_rate = 0.0;  ///< γ used (0 for mixing)
   int iterations = 1;        ///< agitation runs made (>1 when γ was chosen for a target)
-  EdmdCounters counters;     ///< of the kept run
+  /// A collision-target search that ended without a run within target_tolerance: the run kept is
+  /// the closest one (collisions_per_particle says how close).
+  bool target_missed = false;
+  EdmdCounters counters;           ///< of the kept run
   double agitation_seconds = 0.0;  ///< wall time of the kept run's agitation
 };
 
