@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <optional>
 #include <string>
 
 #include "communicator.hpp"
 #include "export_command.hpp"
+#include "hdf5_errors.hpp"
 #include "job_schema.hpp"
 #include "provenance.hpp"
 #include "run_command.hpp"
@@ -54,6 +56,12 @@ int main(int argc, char** argv) {
                 "their latest valid "
                 "checkpoint); an error if OUTDIR holds nothing to continue. A plain rerun "
                 "continues the same way");
+  bool overwrite = false;
+  run->add_flag("--overwrite", overwrite,
+                "start afresh: remove what earlier runs wrote in OUTDIR (its sample folders, "
+                "series.csv, sweep.csv) first; without it, a sample folder of another job is an "
+                "error")
+      ->excludes("--resume");
   std::optional<int> ranks_per_sample;
   run->add_option(
       "--ranks-per-sample", ranks_per_sample,
@@ -85,14 +93,27 @@ int main(int argc, char** argv) {
     const int code = cli.exit(e);
     return code == 0 ? 0 : 2;
   }
-  if (*seed) return phistar::app::seed_command(job, output, sample);
-  if (*exp) return phistar::app::export_command(state, format, export_out);
+  // One-line messages; HDF5's error stacks go to a log file. (After MPI_Init for the MPI
+  // commands, so that parallel HDF5 closes itself when MPI finalises.)
+  if (*seed || *exp) phistar::io::redirect_hdf5_errors();
+  try {
+    if (*seed) return phistar::app::seed_command(job, output, sample);
+    if (*exp) return phistar::app::export_command(state, format, export_out);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory (a smaller system.n, or a machine with more)\n");
+    return 1;
+  }
   if (*run || *stats) {
     phistar::decomposition::MpiSession mpi(&argc, &argv);
+    phistar::io::redirect_hdf5_errors();
     try {
-      return *run ? phistar::app::run_command(job, outdir, only_sample, samples, ranks_per_sample,
-                                              resume)
+      return *run ? phistar::app::run_command(
+                        {job, outdir, only_sample, samples, ranks_per_sample, resume, overwrite})
                   : phistar::app::stats_command(state, stats_json);
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr, "error (rank %d): out of memory\n",
+                   phistar::decomposition::Communicator::world().rank());
+      phistar::decomposition::Communicator::world().abort(1);
     } catch (const std::exception& e) {
       // Past the point where ranks agree on errors: one rank's failure would leave the others
       // waiting.

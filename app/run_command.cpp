@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "communicator.hpp"
+#include "folder_identity.hpp"
 #include "job.hpp"
+#include "memory_budget.hpp"
 #include "rank0.hpp"
 #include "sample_files.hpp"
 #include "series.hpp"
@@ -20,12 +22,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// A series' folder: OUTDIR, or OUTDIR/<label> for a point of a sweep.
+fs::path series_dir(const std::string& outdir, const io::Job& job) {
+  return job.sweep_label.empty() ? fs::path(outdir) : fs::path(outdir) / job.sweep_label;
+}
+
 /// Prolog: rank 0 validates the job file (every series of a sweep) and the options; every rank then
 /// parses the same resolved texts, rank 0 included, so that all hold bitwise the same jobs. Rank 0
 /// alone keeps the sweep's values (for sweep.csv).
-ExitStatus read_jobs(const std::string& job_path, const std::string& outdir, int per_sample,
-                     bool resume, const decomposition::Communicator& world,
-                     std::vector<io::Job>& jobs) {
+ExitStatus read_jobs(const RunRequest& request, int per_sample,
+                     const decomposition::Communicator& world, std::vector<io::Job>& jobs) {
+  const std::string& job_path = request.job_path;
+  const std::string& outdir = request.outdir;
   std::vector<io::Job> loaded;
   std::vector<std::string> texts, labels;
   const ExitStatus status = rank0_try(world, [&] {
@@ -34,13 +42,23 @@ ExitStatus read_jobs(const std::string& job_path, const std::string& outdir, int
                                " must divide the " + std::to_string(world.size()) +
                                " ranks of the run");
     loaded = io::load_jobs(job_path);
-    if (resume) {
+    if (request.resume) {
       std::error_code ec;
       if (!fs::is_directory(outdir, ec) || fs::is_empty(outdir, ec))
         throw std::runtime_error("--resume: " + outdir + " holds no earlier run to continue");
     }
-    for (const auto& job : loaded)
+    for (const auto& job : loaded) {
       job.dem_options(), texts.push_back(job.to_toml()), labels.push_back(job.sweep_label);
+      check_memory(job, per_sample, false);
+    }
+    // Before any work: the folder holds this job's samples only, or is cleared.
+    if (request.overwrite) {
+      for (const auto& job : loaded) clear_series_folder(series_dir(outdir, job));
+      std::error_code ec;
+      fs::remove(fs::path(outdir) / io::kSweep, ec);
+    } else {
+      for (const auto& job : loaded) check_series_folder(job, series_dir(outdir, job));
+    }
   });
   if (status != ExitStatus::ok) return status;
   std::int32_t count = static_cast<std::int32_t>(texts.size());
@@ -60,14 +78,16 @@ ExitStatus read_jobs(const std::string& job_path, const std::string& outdir, int
 
 }  // namespace
 
-int run_command(const std::string& job_path, const std::string& outdir,
-                std::optional<std::uint64_t> only_sample, std::optional<std::int64_t> samples,
-                std::optional<int> ranks_per_sample, bool resume) {
+int run_command(const RunRequest& run) {
   const auto world = decomposition::Communicator::world();
-  const SeriesRequest request{ranks_per_sample.value_or(world.size()), only_sample, samples};
+  const SeriesRequest request{run.ranks_per_sample.value_or(world.size()), run.only_sample,
+                              run.samples};
+  const std::string& outdir = run.outdir;
+  const std::string& job_path = run.job_path;
+  std::error_code ec;
+  const bool outdir_existed = fs::exists(outdir, ec);
   std::vector<io::Job> jobs;
-  if (const ExitStatus s =
-          read_jobs(job_path, outdir, request.ranks_per_sample, resume, world, jobs);
+  if (const ExitStatus s = read_jobs(run, request.ranks_per_sample, world, jobs);
       s != ExitStatus::ok)
     return code(s);
   if (jobs.front().sweep_label.empty())
@@ -84,12 +104,16 @@ int run_command(const std::string& job_path, const std::string& outdir,
     if (world.rank() == 0)
       std::printf("phistar run: series %zu/%zu: %s -> %s/\n", j + 1, jobs.size(),
                   jobs[j].name.c_str(), jobs[j].sweep_label.c_str());
-    SeriesOutcome o = run_series(jobs[j], fs::path(outdir) / jobs[j].sweep_label, world, request);
-    if (o.status != ExitStatus::ok && o.status != ExitStatus::capped) return code(o.status);
+    SeriesOutcome o = run_series(jobs[j], series_dir(outdir, jobs[j]), world, request);
+    if (o.status != ExitStatus::ok && o.status != ExitStatus::capped) {
+      // A refused first series leaves no sweep folder behind.
+      if (world.rank() == 0 && !outdir_existed && fs::is_empty(outdir, ec)) fs::remove(outdir, ec);
+      return code(o.status);
+    }
     worst_status = worst(worst_status, o.status);
     series[j] = std::move(o.results);
   }
-  if (only_sample)
+  if (run.only_sample)
     return code(worst_status);  // one sample is not the series: sweep.csv keeps
                                 // the full series' numbers
   const ExitStatus written = rank0_try(

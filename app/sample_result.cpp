@@ -22,6 +22,7 @@ template <typename R, typename V>
 requires std::is_same_v<std::remove_const_t<R>, SampleResult>
 void fields(R& r, V&& v) {
   v("job", r.job);
+  v("job_identity", r.job_identity, kOptional);
   v("sample", r.sample);
   v("system", r.system, kOptional);
   v("phi_star", r.phi_star, kSeries);

@@ -38,6 +38,8 @@ struct SampleResult {
   };
 
   std::string job;
+  std::string
+      job_identity;  ///< io::identity_digest of the job (empty: a result of an older version)
   std::uint64_t sample = 0;
   System system;
   double phi_star = 0.0;

@@ -12,6 +12,7 @@
 
 #include "checkpoint.hpp"
 #include "dem/dem_system.hpp"
+#include "job_identity.hpp"
 #include "mpi_domain.hpp"
 #include "partition_setup.hpp"
 #include "progress.hpp"
@@ -55,12 +56,10 @@ ExitStatus start_sample(const io::Job& job, const fs::path& dir, std::uint64_t s
   const ExitStatus status = rank0_try(
       comm,
       [&] {
-        const int seeded = seed_stage(job, sample, s.seed);
-        if (seeded == 0) {
-          print_sample_header(job, sample, comm.size(), "", nullptr);
-          print_seed_summary(job, s.seed);
-        }
-        return seeded == 0 ? ExitStatus::ok : ExitStatus::bad_input;
+        print_sample_header(job, sample, comm.size(), "", nullptr);  // (progress lines follow)
+        const auto seeded = static_cast<ExitStatus>(seed_stage(job, sample, s.seed));
+        if (seeded == ExitStatus::ok) print_seed_summary(job, s.seed);
+        return seeded;
       },
       ExitStatus::failure);
   s.summary = {s.seed.packing_fraction, s.seed.collisions_per_particle, s.seed.growth_rate};
@@ -110,6 +109,17 @@ void report_blow_up(const fs::path& dir, const decomposition::Communicator& comm
                comm.rank(), what, static_cast<unsigned long long>(dem.steps()), path.c_str());
 }
 
+/// Why `dir` has no room for `bytes` more (empty: it has).
+std::string no_room(const fs::path& dir, std::uint64_t bytes, const std::string& what) {
+  std::error_code ec;
+  const auto space = fs::space(dir, ec);
+  if (ec || space.available >= bytes) return "";
+  char text[96];
+  std::snprintf(text, sizeof text, ": %.1f MB free in the folder, %.1f MB needed",
+                static_cast<double>(space.available) / 1e6, static_cast<double>(bytes) / 1e6);
+  return what + text;
+}
+
 /// Checkpoints as [output] asks: due by rank 0's clock (the ranks' clocks differ), taken by all.
 class CheckpointClock {
  public:
@@ -145,10 +155,28 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
     dem.set_step_observer(static_cast<std::uint64_t>(job.output.trajectory_steps),
                           [&] { trajectory->frame(); });
   }
+  // A checkpoint that cannot be written (no room, a failed write) is skipped with one line: the
+  // run goes on, and the previous checkpoints stay.
   auto checkpoint = [&](bool at_cap) {
     const auto t0 = Clock::now();
-    const std::string file = write_checkpoint(dir, comm, dem, job, sample, s.summary,
-                                              s.wall_before + seconds_since(wall0));
+    std::string error;
+    if (root) error = no_room(dir, io::checkpoint_bytes(dem.grains()), "a checkpoint");
+    std::string file;
+    if (!shared_flag(comm, !error.empty())) {
+      try {
+        file = write_checkpoint(dir, comm, dem, job, sample, s.summary,
+                                s.wall_before + seconds_since(wall0));
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    if (comm.any(!error.empty())) {
+      if (root)
+        std::printf("  checkpoint  SKIPPED at %llu steps (%s); the run goes on\n",
+                    static_cast<unsigned long long>(dem.steps()),
+                    error.empty() ? "the write failed on another rank" : error.c_str());
+      return;
+    }
     if (!root) return;
     const auto steps = static_cast<unsigned long long>(dem.steps());
     const std::string name = fs::path(file).filename().string();
@@ -205,6 +233,7 @@ ExitStatus write_outputs(const io::Job& job, const fs::path& dir, std::uint64_t 
   const auto contacts =
       static_cast<std::size_t>(comm.sum(static_cast<std::int64_t>(out.contacts.size())));
   r.job = job.name;
+  r.job_identity = io::identity_digest(job);
   r.sample = sample;
   r.phi_star = dem.packing_fraction();
   r.z = 2.0 * static_cast<double>(contacts) / static_cast<double>(n);
@@ -239,10 +268,26 @@ ExitStatus write_outputs(const io::Job& job, const fs::path& dir, std::uint64_t 
   f.ranks = comm.size();
   for (int a = 0; a < 3; ++a)  // the last strain rates enter the viscous forces (phistar stats)
     f.observables["strain_rate_" + std::to_string(a + 1)] = dem.cell().strain_rate[a];
-  // A collective write: a failure on one rank cannot be agreed on without risking a hang, so it
-  // propagates and the caller aborts every rank (the sample's checkpoints stay).
+  // A failed write stops the sample with one line; its checkpoints stay, and a rerun continues
+  // from the latest.
   const auto write0 = Clock::now();
-  write_dem_state((dir / io::kFinalState).string(), comm, dem, std::move(f), out);
+  std::string error;
+  if (comm.rank() == 0)  // no room: said before HDF5 is asked (its failure paths are rough)
+    error = no_room(dir, io::final_state_bytes(n), (dir / io::kFinalState).string());
+  if (!shared_flag(comm, !error.empty())) {
+    try {
+      write_dem_state((dir / io::kFinalState).string(), comm, dem, std::move(f), out);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (comm.any(!error.empty())) {
+    if (comm.rank() == 0)
+      std::fprintf(
+          stderr, "error: %s; the sample's checkpoints are kept\n",
+          error.empty() ? "the final state could not be written on another rank" : error.c_str());
+    return ExitStatus::failure;
+  }
   const double write_seconds = seconds_since(write0);
   return rank0_try(
       comm,

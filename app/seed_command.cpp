@@ -11,6 +11,7 @@
 #include "job_error.hpp"
 #include "ls/placement.hpp"
 #include "ls/seeding.hpp"
+#include "memory_budget.hpp"
 
 namespace phistar::app {
 
@@ -25,14 +26,33 @@ int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& r) 
                  io::JobError(job.file, job.line_of(key), key, value, what).what());
     return kBadInput;
   };
+  engine::SeedSpec spec = job.seed_spec(sample);
+  spec.progress = [](const engine::SeedProgress& p) {  // a line every 10 s of a long phase
+    if (p.run == 0)
+      std::printf("  ... placement: %llu grains placed, %llu failed tries, %.0f s\n",
+                  static_cast<unsigned long long>(p.done), static_cast<unsigned long long>(p.tries),
+                  p.seconds);
+    else
+      std::printf("  ... %s run %d: phi = %.6f, %llu collisions, %.0f s\n", p.phase, p.run, p.phi,
+                  static_cast<unsigned long long>(p.done), p.seconds);
+    std::fflush(stdout);
+  };
   try {
-    r = engine::run_seeding(job.seed_spec(sample));
+    r = engine::run_seeding(spec);
   } catch (const engine::PlacementError& e) {
     return blame("placement.phi", io::format_number(job.placement.phi), e.what());
   } catch (const engine::JammedError& e) {
     return blame("agitation.phi", io::format_number(job.agitation.phi), e.what());
   } catch (const std::invalid_argument& e) {
     return blame("system.n", std::to_string(job.system.n), e.what());
+  }
+  if (r.target_missed && job.agitation.target_miss == "fail") {
+    std::fprintf(stderr,
+                 "error: %s: the collision target %g per grain (± %g %%) was missed in %d runs: "
+                 "the closest had %.1f per grain ([agitation] target_miss = \"fail\")\n",
+                 job.file.c_str(), job.agitation.collisions_per_grain,
+                 100.0 * job.agitation.target_tolerance, r.iterations, r.collisions_per_particle);
+    return code(ExitStatus::failure);
   }
   return 0;
 }
@@ -48,6 +68,12 @@ void print_seed_summary(const io::Job& job, const engine::SeedReport& r) {
               job.placement.phi);
   if (job.agitation.mode == engine::AgitationMode::mix)
     std::printf("  agitation   elastic mixing at phi = %.12f\n", r.packing_fraction);
+  else if (r.target_missed)
+    std::printf(
+        "  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d runs: the collision target "
+        "%g ± %g %% was MISSED; kept the closest run)\n",
+        r.packing_fraction, r.growth_rate, r.iterations, job.agitation.collisions_per_grain,
+        100.0 * job.agitation.target_tolerance);
   else
     std::printf("  agitation   LS growth to phi1 = %.12f at gamma = %.5g (%d run%s)\n",
                 r.packing_fraction, r.growth_rate, r.iterations,
@@ -82,7 +108,10 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
   io::Job job;
   try {
     job = io::load_job(job_path);
-    io::check_writable(output);
+    check_memory(job, 1, true);
+    // Before the work: ~70 B a grain (positions, velocities, diameter, species, id), a margin.
+    io::check_writable(
+        output, 100 * static_cast<std::uint64_t>(job.system.composition.total()) + (1u << 20));
   } catch (const std::runtime_error& e) {  // JobError, or an unwritable output path
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;

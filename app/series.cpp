@@ -7,7 +7,9 @@
 #include <sstream>
 #include <string>
 
+#include "folder_identity.hpp"
 #include "h5md_file.hpp"
+#include "job_identity.hpp"
 #include "rank0.hpp"
 #include "sample_files.hpp"
 #include "sample_run.hpp"
@@ -53,6 +55,15 @@ SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, 
 bool keep_or_prepare(const io::Job& job, const fs::path& dir, std::uint64_t k, SampleResult& r) {
   const SampleState state = sample_state(dir, k, job.dem.max_time, r);
   if (state == SampleState::finished) {
+    try {  // (a folder of an older version, checked by its final.h5; best effort: read-only?)
+      record_folder_job(job, dir, true);
+    } catch (const std::exception&) {
+    }
+    r.job = job.name, r.job_identity = io::identity_digest(job);  // this job's, as in sweep.csv
+    // The end-of-sample cleanup again (idempotent): a kill during it left a checkpoint or a
+    // temporary file behind.
+    io::remove_unfinished(dir);
+    if (r.equilibrated) io::prune_checkpoints(dir, 0);
     std::printf("phistar run: %s sample %llu finished before (Phi* = %.6f%s): kept\n",
                 job.name.c_str(), static_cast<unsigned long long>(k), r.phi_star,
                 r.equilibrated ? "" : ", not equilibrated at the time cap");
@@ -78,7 +89,16 @@ bool keep_or_prepare(const io::Job& job, const fs::path& dir, std::uint64_t k, S
       io::sample_bytes(static_cast<std::uint64_t>(job.system.composition.total()), frames);
   io::check_writable((dir / io::kFinalState).string(), 2 * bytes + (1u << 20));  // a margin
   io::remove_unfinished(dir);
+  record_folder_job(job, dir, false);  // (the folder holds no other job's sample: checked)
   return false;
+}
+
+/// A refused sample writes nothing: the folders this run made for it go again.
+void remove_made(bool dir_existed, const fs::path& dir, bool outdir_existed,
+                 const fs::path& outdir) {
+  std::error_code ec;
+  if (!dir_existed) fs::remove_all(dir, ec);
+  if (!outdir_existed && fs::is_empty(outdir, ec)) fs::remove(outdir, ec);
 }
 
 }  // namespace
@@ -97,20 +117,26 @@ SeriesOutcome run_series(const io::Job& job, const fs::path& outdir,
       list.push_back(static_cast<std::uint64_t>(k));
   std::string mine;  // this group's results, one JSON document per line (group rank 0)
   ExitStatus failure = ExitStatus::ok;
+  std::error_code ec;
+  const bool outdir_existed = fs::exists(outdir, ec);
   for (std::size_t at = 0; at < list.size() && failure == ExitStatus::ok; ++at) {
     if (static_cast<int>(at % groups) != group) continue;
     const std::uint64_t k = list[at];
     const fs::path dir = io::sample_dir(outdir, k);
     SampleResult result;
     bool kept = false;
+    const bool dir_existed = fs::exists(dir, ec);
     const ExitStatus ready = rank0_try(comm, [&] { kept = keep_or_prepare(job, dir, k, result); });
     if (ready != ExitStatus::ok) {
+      if (comm.rank() == 0) remove_made(dir_existed, dir, outdir_existed, outdir);
       failure = ready;
       break;
     }
     if (!shared_flag(comm, kept)) {
       SampleOutcome o = run_sample(job, dir, k, comm);
       const ExitStatus status = shared_status(comm, o.status);  // rank 0's: it writes
+      if (status == ExitStatus::bad_input && comm.rank() == 0)  // (found by the seeding)
+        remove_made(dir_existed, dir, outdir_existed, outdir);
       if (status != ExitStatus::ok && status != ExitStatus::capped) {
         failure = status;
         break;

@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "job_identity.hpp"
+
 namespace phistar::app {
 
 namespace {
@@ -72,11 +74,12 @@ std::string series_csv(const std::vector<SampleResult>& results) {
   }
   std::string out = "sample,equilibrated";
   for (const auto& n : names) out += "," + n;
-  out += ",git_revision\n";
+  out += ",git_revision,job,job_identity\n";
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    out += std::to_string(results[k].sample) + "," + (results[k].equilibrated ? "true" : "false");
+    const SampleResult& r = results[k];
+    out += std::to_string(r.sample) + "," + (r.equilibrated ? "true" : "false");
     for (double v : rows[k]) out += "," + number(v);
-    out += "," + results[k].provenance.revision + "\n";
+    out += "," + r.provenance.revision + "," + field(r.job) + "," + r.job_identity + "\n";
   }
   const std::size_t m = rows.size();
   std::vector<double> mean(names.size(), 0.0), sd(names.size(), 0.0);
@@ -87,9 +90,9 @@ std::string series_csv(const std::vector<SampleResult>& results) {
   }
   out += "mean,";
   for (double v : mean) out += "," + number(v);
-  out += ",\nstd,";
+  out += ",,,\nstd,";
   for (double v : sd) out += "," + number(v);
-  return out + ",\n";
+  return out + ",,,\n";
 }
 
 std::string sweep_csv(const std::vector<io::Job>& jobs,
@@ -98,7 +101,7 @@ std::string sweep_csv(const std::vector<io::Job>& jobs,
   for (const auto& v : jobs.front().sweep) out += field(v.key) + ",";
   out += "samples,equilibrated";
   for (const char* c : kSweepColumns) out += std::string(",") + c + "_mean," + c + "_std";
-  out += ",folder,git_revision\n";
+  out += ",folder,git_revision,job,job_identity\n";
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     for (const auto& v : jobs[j].sweep) out += field(v.value) + ",";
     std::size_t eq = 0;
@@ -108,7 +111,8 @@ std::string sweep_csv(const std::vector<io::Job>& jobs,
       const auto [m, sd] = mean_std(series[j], c);
       out += "," + number(m) + "," + number(sd);
     }
-    out += "," + field(jobs[j].sweep_label) + "," + revisions(series[j]) + "\n";
+    out += "," + field(jobs[j].sweep_label) + "," + revisions(series[j]) + "," +
+           field(jobs[j].name) + "," + io::identity_digest(jobs[j]) + "\n";
   }
   return out;
 }

@@ -107,6 +107,12 @@ check "and the run resumed from the previous one = uninterrupted, bitwise" "same
 write_job "$work/other.toml" 1 1500
 sed -i -e 's/stiffness = 1e4/stiffness = 5e3/' -e 's/continuation_start = 1e3/continuation_start = 5e2/' \
   "$work/other.toml"  # a longer time step: its checkpoints have fewer steps than the rejected ones
+cp -r "$work/g" "$work/g0"
+"$phistar" run "$work/other.toml" -o "$work/g" > "$work/g1.log" 2>&1; rc=$?
+check "a sample folder of another job stops the run before any work (exit 2), naming the keys that differ" \
+  "[ $rc -eq 2 ] && grep -q 'holds a sample of another job' '$work/g1.log' && grep -q 'dem.stiffness = 5000.0 vs 10000.0' '$work/g1.log' && diff -r '$work/g' '$work/g0' > /dev/null"
+# A checkpoint of another job in a folder recorded as this job's (copied there by hand): set aside, never used.
+"$phistar" check "$work/other.toml" > "$work/g/sample-0000/job.toml"
 "$phistar" run "$work/other.toml" -o "$work/g" > "$work/g2.log" 2>&1
 check "a checkpoint of a different job is not used: the sample starts again" \
   "grep -q 'made by a different job' '$work/g2.log' && ! grep -q 'continuing from' '$work/g2.log' && grep -q 'LS growth' '$work/g2.log'"

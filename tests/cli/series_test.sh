@@ -14,7 +14,7 @@ columns() { cut -d, -f1-3 "$1"; }  # sample, equilibrated, phi_star (wall times 
 "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a.log"; rc=$?
 check "a series of 3 runs to the cap (exit 3)" "[ $rc -eq 3 ]"
 check "series.csv: header, 3 rows, mean, std" "[ \$(wc -l < '$work/a/series.csv') -eq 6 ] && grep -q '^mean,' '$work/a/series.csv' && grep -q '^std,' '$work/a/series.csv'"
-check "series.csv has the statistics and the code's revision" "head -1 '$work/a/series.csv' | grep -q 'steps.*collisions_per_grain.*z_star.*F_11.*q6.*,git_revision\$'"
+check "series.csv has the statistics and the code's revision" "head -1 '$work/a/series.csv' | grep -q 'steps.*collisions_per_grain.*z_star.*F_11.*q6.*,git_revision,job,job_identity\$'"
 cp "$work/a/series.csv" "$work/first.csv"
 "$phistar" run "$work/job.toml" -o "$work/a" > "$work/a2.log"
 check "a rerun keeps every finished sample" "[ \$(grep -c 'finished before' '$work/a2.log') -eq 3 ]"
@@ -57,7 +57,7 @@ check "check lists the sweep's series" "grep -q 'a sweep of 2 series' '$work/swe
 check "the sweep runs (exit 3: time cap)" "[ $rc -eq 3 ]"
 check "one folder per point, each a series" "[ -s '$work/s/n=200/series.csv' ] && [ -s '$work/s/n=256/series.csv' ]"
 check "the points have their N" "grep -q '\"grains\": 200' '$work/s/n=200/sample-0000/result.json' && grep -q '\"grains\": 256' '$work/s/n=256/sample-0000/result.json'"
-check "sweep.csv: header and a row per series" "[ \$(wc -l < '$work/s/sweep.csv') -eq 3 ] && head -1 '$work/s/sweep.csv' | grep -q '^system.n,samples,equilibrated,phi_star_mean' && grep -Eq ',n=256,([0-9a-f]{40}|unknown)$' '$work/s/sweep.csv'"
+check "sweep.csv: header and a row per series" "[ \$(wc -l < '$work/s/sweep.csv') -eq 3 ] && head -1 '$work/s/sweep.csv' | grep -q '^system.n,samples,equilibrated,phi_star_mean' && grep -Eq ',n=256,([0-9a-f]{40}|unknown),[^,]*,[0-9a-f]{16}$' '$work/s/sweep.csv'"
 check "the n = 256 point is bitwise the plain job's sample 0" \
   "h5diff '$work/a/sample-0000/final.h5' '$work/s/n=256/sample-0000/final.h5' /particles/all/position /particles/all/position > /dev/null"
 "$phistar" run "$work/sweep.toml" -o "$work/s" > "$work/s2.log"

@@ -58,7 +58,7 @@ TEST(SampleResult, WritesAndReadsBackTheSameValuesAndText) {
   const nlohmann::ordered_json old = old_result();
   for (const auto& [k, v] : old.items()) old_keys.push_back(k);
   for (const auto& [k, v] : j.items())
-    if (k != "stress_scale" && k != "provenance") new_keys.push_back(k);
+    if (k != "stress_scale" && k != "provenance" && k != "job_identity") new_keys.push_back(k);
   EXPECT_EQ(new_keys, old_keys);
 }
 
