@@ -12,9 +12,20 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # No -ffast-math: the event-driven stage and the bitwise-reproducibility contract need IEEE semantics.
-# -fno-math-errno lets sqrt inline as one instruction; -ffp-contract=off forbids fused multiply-adds, so the
-# instruction set chosen below changes no result (SIMD lanes round like scalar code).
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG -fno-math-errno -ffp-contract=off")
+# -fno-math-errno lets sqrt inline as one instruction; -ffp-contract=off forbids fused multiply-adds, so
+# neither the instruction set chosen below nor the optimisation level changes a result (SIMD lanes and
+# unoptimised code round like optimised scalar code). Both apply to every build type: a Debug, RelWithDebInfo
+# or sanitizer build computes the bits of the Release build (tests/sanitize/run.sh checks it on the demo).
+set(PHISTAR_FP_FLAGS -fno-math-errno -ffp-contract=off)
+add_compile_options(${PHISTAR_FP_FLAGS})
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _phistar_type)
+foreach(_flags IN ITEMS "${CMAKE_CXX_FLAGS}" "${CMAKE_CXX_FLAGS_${_phistar_type}}")
+  if(_flags MATCHES "(-ffast-math|-Ofast|-funsafe-math-optimizations|-fassociative-math|-ffp-contract=fast|-ffp-contract=on)")
+    message(FATAL_ERROR "phistar: '${CMAKE_MATCH_1}' in the compiler flags breaks the bitwise-reproducibility "
+                        "contract (IEEE arithmetic, no contraction); remove it")
+  endif()
+endforeach()
 # The force kernel is written for SIMD (engine/dem/contact_forces.cpp); build for the machine that runs it, as
 # cluster codes do. Set PHISTAR_ARCH to a -march value (x86-64-v3, ...) for another target, or to "" for the
 # compiler's default.
@@ -29,6 +40,14 @@ option(PHISTAR_WERROR "Treat compiler warnings as errors" OFF)
 add_compile_options(-Wall -Wextra -Wshadow)
 if(PHISTAR_WERROR)
   add_compile_options(-Werror)
+endif()
+
+# AddressSanitizer and UndefinedBehaviorSanitizer on every target; any finding stops the program
+# (tests/sanitize/run.sh builds and runs the tests this way, as CI does).
+option(PHISTAR_SANITIZE "Build with -fsanitize=address,undefined (every finding is fatal)" OFF)
+if(PHISTAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 option(PHISTAR_BUILD_TESTS "Build the GoogleTest suites" ON)

@@ -54,6 +54,20 @@ add_test(NAME cli_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkp
 set_tests_properties(cli_checkpoint PROPERTIES LABELS "integration;mpi" TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# The reliability suite (label "reliability"): reruns into a used folder, damaged state files.
+add_test(NAME reliability_foreign_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/foreign_folder_test.sh
+         $<TARGET_FILE:phistar>)
+set_tests_properties(reliability_foreign_folder PROPERTIES LABELS "reliability" TIMEOUT 300)
+add_test(NAME reliability_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/bad_input_test.sh
+         $<TARGET_FILE:phistar>)
+set_tests_properties(reliability_bad_input PROPERTIES LABELS "reliability" TIMEOUT 300)
+add_test(NAME reliability_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk_test.sh
+         $<TARGET_FILE:phistar>)
+set_tests_properties(reliability_full_disk PROPERTIES LABELS "reliability" TIMEOUT 300)
+add_test(NAME reliability_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_test.sh
+         $<TARGET_FILE:phistar>)
+set_tests_properties(reliability_kill PROPERTIES LABELS "reliability" TIMEOUT 600)
+
 # The committed .clang-format applied to every C++ source (Debian's clang-format 14; .ci/install-deps installs it).
 find_program(PHISTAR_CLANG_FORMAT NAMES clang-format clang-format-14)
 if(PHISTAR_CLANG_FORMAT)
@@ -82,6 +96,10 @@ if(PHISTAR_SYSTEM_PYTHON)
            ${MPIEXEC_EXECUTABLE} ${PHISTAR_SYSTEM_PYTHON})
   set_tests_properties(cli_export PROPERTIES LABELS "integration;mpi;tools" TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_test(NAME reliability_state_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/state_files_test.sh
+           $<TARGET_FILE:phistar> ${MPIEXEC_EXECUTABLE} ${PHISTAR_SYSTEM_PYTHON})
+  set_tests_properties(reliability_state_files PROPERTIES LABELS "reliability;mpi" TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   # docs/performance.md is what bench/performance_report.py makes of bench/records/.
   add_test(NAME doc_performance COMMAND bash -c "\"$1\" \"$2\" -o - | diff -u \"$3\" -" doc_performance
            ${PHISTAR_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/bench/performance_report.py
@@ -91,4 +109,17 @@ if(PHISTAR_SYSTEM_PYTHON)
   set_tests_properties(tool_figure PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 else()
   message(WARNING "/usr/bin/python3 not found: the jobs/fss.py test is skipped (run .ci/install-deps)")
+endif()
+
+# Slower builds (tests/sanitize/run.sh: sanitizers at -O1) scale every test's timeout.
+set(PHISTAR_TEST_TIME_SCALE 1 CACHE STRING "factor applied to every test's timeout")
+if(NOT PHISTAR_TEST_TIME_SCALE EQUAL 1)
+  get_property(phistar_tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS phistar_tests)
+    get_test_property(${t} TIMEOUT timeout)
+    if(timeout)
+      math(EXPR timeout "${timeout} * ${PHISTAR_TEST_TIME_SCALE}")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${timeout})
+    endif()
+  endforeach()
 endif()
