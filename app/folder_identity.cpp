@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -18,10 +17,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// sample- and four digits or more (io::sample_dir's names).
 bool is_sample_folder(const fs::directory_entry& e) {
-  static const std::regex name("sample-[0-9]{4,}");
+  const std::string name = e.path().filename().string();
+  const std::string digits = name.rfind("sample-", 0) == 0 ? name.substr(7) : "";
   std::error_code ec;
-  return e.is_directory(ec) && std::regex_match(e.path().filename().string(), name);
+  return digits.size() >= 4 &&
+         std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+         e.is_directory(ec);
 }
 
 std::vector<fs::path> sample_folders(const fs::path& series_dir) {

@@ -55,4 +55,10 @@ sed -e 's/^max_iterations = 1$/max_iterations = 1\ntarget_miss = "fail"/' "$work
 "$phistar" seed "$work/miss_fail.toml" -o "$work/miss2.h5" > /dev/null 2> "$work/miss2.err"; rc=$?
 check "with target_miss = \"fail\" it stops the stage with exit 1, nothing written" \
   "[ $rc -eq 1 ] && one_line '$work/miss2.err' && grep -q 'collision target 20 per grain' '$work/miss2.err' && [ ! -e '$work/miss2.h5' ]"
+# Accepted input at its limit runs: the largest time step allowed (0.1 of a contact; at 0.2, once allowed, no
+# contact ever carried a force and every grain stayed a rattler) equilibrates the demo with a contact network.
+sed -e 's/^stiffness = 1e4 .*/stiffness = 1e4\ntime_step_fraction = 0.1/' "$(dirname "$0")/../../jobs/demo.toml" > "$work/dt.toml"
+"$phistar" run "$work/dt.toml" -o "$work/dt" > "$work/dt.log" 2>&1; rc=$?
+check "time_step_fraction = 0.1 (the maximum): the demo equilibrates, z* near 6, few rattlers" \
+  "[ $rc -eq 0 ] && grep -Eq 'z\\* = 6\\.[0-9]+ +rattlers = [0-9]\\.' '$work/dt.log'"
 exit $fail

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The sanitizer pass of the test command (README.md, CI): builds phistar with AddressSanitizer and
-# UndefinedBehaviorSanitizer (Debug, -O1; every finding is fatal) in BUILD-sanitize, runs the serial and 2-rank
-# tests, the CLI checks and the reliability suite there, then runs the demo with both builds and compares
-# the final states bit for bit: a Debug build computes the Release build's bits (the floating-point flags of
-# the bitwise contract apply to every build type).
+# UndefinedBehaviorSanitizer (Debug, -O1; every finding is fatal) in BUILD-sanitize, runs there the serial
+# gtests (leak checks on), the 2-rank gtests, the parallel CLI runs and the bad-input suites, then runs the demo
+# with both builds and compares the final states bit for bit: a Debug build computes the Release build's bits
+# (the floating-point flags of the bitwise contract apply to every build type).
 # Usage: tests/sanitize/run.sh [RELEASE_BUILD (default build)]     (from the repository root, after that build)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -14,11 +14,17 @@ sanitized=$release-sanitize
 cmake -S . -B "$sanitized" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
   -DPHISTAR_SANITIZE=ON -DPHISTAR_WERROR=ON -DPHISTAR_BUILD_BENCH=OFF -DPHISTAR_TEST_TIME_SCALE=4 > /dev/null
 cmake --build "$sanitized" -j2
-# Leaks inside the MPI and HDF5 libraries (their one-time set-up) are theirs, not ours.
-export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
-export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir "$sanitized" --output-on-failure -L 'serial|mpi|integration|reliability'
+# Leak checks where no MPI runs (the serial gtests): the MPI runtime's plugins leak at exit and, once
+# unloaded, cannot be told from ours, so the MPI-launched tests run without them (every other check on).
+LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0" \
+  ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" ctest --test-dir "$sanitized" --output-on-failure -j2 -L serial
+# Then the 2-rank gtests, the parallel CLI runs (where the empty-rank fault showed), the bad-input and
+# damaged-file suites. (The longer CLI checks — series, checkpoints, kills, foreign folders, full disk — run
+# in the plain build only: under the sanitizers they would take CI past its time.)
+export ASAN_OPTIONS="abort_on_error=1:detect_leaks=0"
+ctest --test-dir "$sanitized" --output-on-failure -j2 \
+  -R '^(test_mpi_.*|mpi_harness|cli_seed|cli_mpi_ranks|cli_export|reliability_bad_input|reliability_state_files)$'
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
