@@ -21,7 +21,7 @@ add_compile_options(${PHISTAR_FP_FLAGS})
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _phistar_type)
 foreach(_flags IN ITEMS "${CMAKE_CXX_FLAGS}" "${CMAKE_CXX_FLAGS_${_phistar_type}}")
-  if(_flags MATCHES "(-ffast-math|-Ofast|-funsafe-math-optimizations|-fassociative-math|-ffp-contract=fast|-ffp-contract=on)")
+  if(_flags MATCHES "(-ffast-math|-Ofast|-funsafe-math-optimizations|-fassociative-math|-freciprocal-math|-ffinite-math-only|-fno-honor-nans|-fno-honor-infinities|-fno-signed-zeros|-ffp-contract=fast|-ffp-contract=on)")
     message(FATAL_ERROR "phistar: '${CMAKE_MATCH_1}' in the compiler flags breaks the bitwise-reproducibility "
                         "contract (IEEE arithmetic, no contraction); remove it")
   endif()

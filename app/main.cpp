@@ -58,9 +58,9 @@ int main(int argc, char** argv) {
                 "continues the same way");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite,
-                "start afresh: remove what earlier runs wrote in OUTDIR (its sample folders, "
-                "series.csv, sweep.csv) first; without it, a sample folder of another job is an "
-                "error")
+                "start afresh: remove what earlier runs wrote in OUTDIR (every sample folder of "
+                "the series, also with --sample, series.csv, sweep.csv) first; without it, a "
+                "sample folder of another job is an error")
       ->excludes("--resume");
   std::optional<int> ranks_per_sample;
   run->add_option(

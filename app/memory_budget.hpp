@@ -24,8 +24,9 @@ std::uint64_t available_memory();
 
 /// Throws std::runtime_error, naming the estimate and what is available, when rank 0's need
 /// exceeds the memory available here: the seeding alone (`phistar seed`) or its peak over the
-/// seeding and the DEM stage on `ranks` ranks (`phistar run`). Other ranks on rank 0's node are
-/// not counted (their share of the DEM is small beside rank 0's seeding at any rank count).
+/// seeding and the DEM stage on `ranks` ranks (`phistar run`). Rank 0's own need only: other ranks
+/// on its node (together up to 2.5 kB a grain when all share it), or other groups' rank 0 seeding
+/// at once in ensemble mode, are not counted.
 void check_memory(const io::Job& job, int ranks, bool seeding_only);
 
 }  // namespace phistar::app

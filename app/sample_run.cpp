@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 
@@ -166,6 +167,8 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
       try {
         file = write_checkpoint(dir, comm, dem, job, sample, s.summary,
                                 s.wall_before + seconds_since(wall0));
+      } catch (const std::bad_alloc&) {
+        throw;  // (main aborts every rank)
       } catch (const std::exception& e) {
         error = e.what();
       }
@@ -277,6 +280,8 @@ ExitStatus write_outputs(const io::Job& job, const fs::path& dir, std::uint64_t 
   if (!shared_flag(comm, !error.empty())) {
     try {
       write_dem_state((dir / io::kFinalState).string(), comm, dem, std::move(f), out);
+    } catch (const std::bad_alloc&) {
+      throw;  // (main aborts every rank)
     } catch (const std::exception& e) {
       error = e.what();
     }

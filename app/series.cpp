@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 /// cap stopped it.
 enum class SampleState { absent, finished, capped };
 
-SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, SampleResult& r) {
+SampleState sample_state(const io::Job& job, const fs::path& dir, std::uint64_t sample, double cap,
+                         SampleResult& r) {
   std::ifstream in(dir / io::kResult);
   if (!in) return SampleState::absent;
   std::string why;
@@ -38,6 +39,8 @@ SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, 
     const io::StateFile f = io::read_state_file((dir / io::kFinalState).string());
     if (r.sample != sample)
       why = "it names sample " + std::to_string(r.sample);
+    else if (!r.job_identity.empty() && r.job_identity != io::identity_digest(job))
+      why = "it is a sample of another job (identity " + r.job_identity + ")";
     else if (f.observables.at("packing_fraction") != r.phi_star)
       why = "final.h5 has another Phi*";
     else
@@ -53,7 +56,7 @@ SampleState sample_state(const fs::path& dir, std::uint64_t sample, double cap, 
 /// Rank 0 of the sample's group: whether it is kept; if not, its folder made ready (created, room
 /// checked, what a killed write left removed). Throws std::runtime_error for an unusable folder.
 bool keep_or_prepare(const io::Job& job, const fs::path& dir, std::uint64_t k, SampleResult& r) {
-  const SampleState state = sample_state(dir, k, job.dem.max_time, r);
+  const SampleState state = sample_state(job, dir, k, job.dem.max_time, r);
   if (state == SampleState::finished) {
     try {  // (a folder of an older version, checked by its final.h5; best effort: read-only?)
       record_folder_job(job, dir, true);

@@ -406,8 +406,10 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
   } catch (const std::exception& e) {  // one line; HDF5's stack into the folder's log
     error = e.what() + save_hdf5_errors(std::filesystem::absolute(path).parent_path().string());
   }
-  // Every writer has closed the file. They agree on the outcome before anyone renames or returns
-  // (a failure seen by one rank alone, e.g. on a full disk, fails them all alike).
+  // Every writer has closed the file. They agree on the outcome before anyone renames or returns,
+  // so that a failure that ends the collective calls on every rank (the flush, a full disk seen at
+  // the same call) fails them all alike. (One rank failing alone inside HDF5's collective calls
+  // can still leave the others waiting there: the callers check the free space first.)
   if (parallel ? slice->comm->any(!error.empty()) : !error.empty()) {
     if (t.first) std::remove(tmp.c_str());
     throw std::runtime_error(error.empty() ? path + ": the write failed on another rank" : error);

@@ -63,7 +63,7 @@ add_test(NAME reliability_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rel
 set_tests_properties(reliability_bad_input PROPERTIES LABELS "reliability" TIMEOUT 300)
 add_test(NAME reliability_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk_test.sh
          $<TARGET_FILE:phistar>)
-set_tests_properties(reliability_full_disk PROPERTIES LABELS "reliability" TIMEOUT 300)
+set_tests_properties(reliability_full_disk PROPERTIES LABELS "reliability" TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME reliability_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_test.sh
          $<TARGET_FILE:phistar>)
 set_tests_properties(reliability_kill PROPERTIES LABELS "reliability" TIMEOUT 600)

@@ -32,8 +32,9 @@ mkdir "$work/used"
 "$phistar" run "$work/jams.toml" -o "$work/used" > /dev/null 2>&1
 check "nor an empty sample folder in an existing output folder" "[ -z \"\$(ls -A '$work/used')\" ]"
 
-# A job far too large for the machine (1e8 grains: ~120 GB): refused with the estimate, before any allocation.
-if [ "$(awk '/^MemAvailable:/ { print $2 }' /proc/meminfo)" -gt 130000000 ]; then
+# A job far too large for the machine (1e8 grains: ~100 GB to seed): refused with the estimate, before any
+# allocation.
+if [ "$(awk '/^MemAvailable:/ { print $2 }' /proc/meminfo)" -gt 95000000 ]; then
   echo "SKIPPED: this machine has the memory for 1e8 grains; the memory refusal was not tried"
 else
 sed -e 's/^n = 256$/n = 100000000/' "$base" > "$work/huge.toml"

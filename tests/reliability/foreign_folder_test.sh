@@ -39,8 +39,9 @@ check "a job differing only in its name and series size keeps the samples" \
 "$phistar" run "$work/bigger.toml" -o "$work/S" --samples 1 --overwrite > "$work/over.log" 2>&1; rc=$?
 check "--overwrite starts afresh: the other job's samples are gone, the new one is run" \
   "[ $rc -eq 0 ] && grep -q 'LS growth' '$work/over.log' && [ ! -e '$work/S/sample-0001' ] && grep -q '^n = 300$' '$work/S/sample-0000/job.toml'"
-check "--overwrite and --resume exclude each other" \
-  "! '$phistar' run '$base' -o '$work/S' --overwrite --resume > /dev/null 2>&1"
+"$phistar" run "$base" -o "$work/S" --overwrite --resume > /dev/null 2> "$work/both.err"; rc=$?
+check "--overwrite and --resume exclude each other (exit 2, said)" \
+  "[ $rc -eq 2 ] && grep -q 'excludes' '$work/both.err'"
 
 # A sweep: each series folder is checked before the first series runs; sweep.csv names job and identity.
 cat > "$work/sweep.toml" <<TOML

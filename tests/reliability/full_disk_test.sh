@@ -12,7 +12,7 @@ disk=$work/disk
 mkdir -p "$disk"
 if ! mount -t tmpfs -o size=8m tmpfs "$disk" 2> /dev/null; then
   echo "SKIPPED: cannot mount a tmpfs here (needs root); the full-disk checks did not run"
-  exit 0
+  exit 77  # (ctest: SKIP_RETURN_CODE)
 fi
 trap 'umount "$disk" 2> /dev/null; [ -n "${PHISTAR_TEST_WORK:-}" ] || rm -rf "$work"' EXIT
 
@@ -23,7 +23,15 @@ sed -e 's/^trajectory_steps = 1500$/trajectory_steps = 0/' -e 's/^checkpoint_ste
 "$phistar" run "$work/job.toml" -o "$disk/out" > "$work/full.log" 2> "$work/full.err" &
 pid=$!
 for _ in $(seq 1 600); do grep -q 'checkpoint  at' "$work/full.log" 2> /dev/null && break; sleep 0.05; done
+# The disk fills while the run is stopped between two writes (no temporary file in the folder), so that
+# the next writes find it full: the case the room checks decide, deterministically.
+for _ in $(seq 1 200); do
+  kill -STOP $pid
+  ls "$disk/out/sample-0000/" | grep -q '\.tmp$' || break
+  kill -CONT $pid; sleep 0.01
+done
 dd if=/dev/zero of="$disk/filler" bs=64k 2> /dev/null  # until the disk is full
+kill -CONT $pid
 wait $pid; rc=$?
 check "checkpoints that no longer fit are skipped, one line each, and the run goes on" \
   "grep -q 'checkpoint  SKIPPED at' '$work/full.log' && grep -A1 'checkpoint  SKIPPED at' '$work/full.log' | grep -q '^ *tau '"

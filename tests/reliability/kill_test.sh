@@ -19,12 +19,13 @@ for k in 1 2 3 4; do
   pid=$!
   wanted=$(( 1 + RANDOM % 4 ))  # checkpoints before the kill, then up to 30 ms more
   for _ in $(seq 1 1200); do
-    [ "$(grep -c 'checkpoint  at' "$work/k$k.log" 2> /dev/null)" -ge "$wanted" ] && break
+    [ "$(grep -c 'checkpoint  at' "$work/k$k.log" 2> /dev/null || true)" -ge "$wanted" ] 2> /dev/null && break
     sleep 0.01
   done
   sleep "0.0$(( RANDOM % 3 ))$(( RANDOM % 10 ))"
   kill -9 $pid 2> /dev/null
-  wait $pid 2> /dev/null
+  wait $pid 2> /dev/null; killed=$?
+  check "kill $k landed before the run's end (status 137)" "[ $killed -eq 137 ]"
   left=$(ls "$out/sample-0000/" 2> /dev/null | tr '\n' ' ')
   "$phistar" run "$work/job.toml" -o "$out" > "$work/r$k.log" 2>&1
   check "kill $k (after $wanted checkpoints; left: $left): the resumed run ends bitwise on the uninterrupted one" \

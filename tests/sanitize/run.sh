@@ -28,8 +28,10 @@ ctest --test-dir "$sanitized" --output-on-failure -j2 \
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$release/app/phistar" run jobs/demo.toml -o "$work/release" > "$work/release.log"
-"$sanitized/app/phistar" run jobs/demo.toml -o "$work/debug" > "$work/debug.log"
+"$release/app/phistar" run jobs/demo.toml -o "$work/release" > "$work/release.log" ||
+  { echo "sanitize: FAIL: the Release demo exited $?" >&2; exit 1; }
+"$sanitized/app/phistar" run jobs/demo.toml -o "$work/debug" > "$work/debug.log" ||
+  { echo "sanitize: FAIL: the sanitized demo exited $?" >&2; tail -20 "$work/debug.log" >&2; exit 1; }
 if h5diff --exclude-path /parameters "$work/release/sample-0000/final.h5" "$work/debug/sample-0000/final.h5" > "$work/diff"; then
   echo "sanitize: the demo's final state is the same bits in the Release and the sanitized Debug build"
 else
