@@ -388,8 +388,8 @@ TableSpec dem_table() {
       number(
           "time_step_fraction", +[](Job& j) -> double& { return j.dem.options.time_step_fraction; },
           above(0, 0.1), "",
-          "time step / small–small contact duration (above ~0.12 the explicit dashpots of a dense "
-          "network go unstable: the demo never settles at 0.14)"),
+          "time step / small–small contact duration (at 0.14 the explicit dashpots of a dense "
+          "network go unstable: the demo never settles)"),
       number(
           "skin", +[](Job& j) -> double& { return j.dem.options.skin; }, closed(0.2, 5), "d_min",
           "neighbour-list skin (≥ 0.2: the bond-order statistics use the lists)"),
