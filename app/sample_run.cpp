@@ -110,15 +110,14 @@ void report_blow_up(const fs::path& dir, const decomposition::Communicator& comm
                comm.rank(), what, static_cast<unsigned long long>(dem.steps()), path.c_str());
 }
 
-/// Why `dir` has no room for `bytes` more (empty: it has).
-std::string no_room(const fs::path& dir, std::uint64_t bytes, const std::string& what) {
-  std::error_code ec;
-  const auto space = fs::space(dir, ec);
-  if (ec || space.available >= bytes) return "";
-  char text[96];
-  std::snprintf(text, sizeof text, ": %.1f MB free in the folder, %.1f MB needed",
-                static_cast<double>(space.available) / 1e6, static_cast<double>(bytes) / 1e6);
-  return what + text;
+/// Why `path` cannot be written with `bytes` more (empty: it can): io::check_writable's reason.
+std::string no_room(const fs::path& path, std::uint64_t bytes) {
+  try {
+    io::check_writable(path.string(), bytes);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 /// Checkpoints as [output] asks: due by rank 0's clock (the ranks' clocks differ), taken by all.
@@ -161,7 +160,8 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
   auto checkpoint = [&](bool at_cap) {
     const auto t0 = Clock::now();
     std::string error;
-    if (root) error = no_room(dir, io::checkpoint_bytes(dem.grains()), "a checkpoint");
+    if (root)
+      error = no_room(io::checkpoint_path(dir, dem.steps()), io::checkpoint_bytes(dem.grains()));
     std::string file;
     if (!shared_flag(comm, !error.empty())) {
       try {
@@ -276,7 +276,7 @@ ExitStatus write_outputs(const io::Job& job, const fs::path& dir, std::uint64_t 
   const auto write0 = Clock::now();
   std::string error;
   if (comm.rank() == 0)  // no room: said before HDF5 is asked (its failure paths are rough)
-    error = no_room(dir, io::final_state_bytes(n), (dir / io::kFinalState).string());
+    error = no_room(dir / io::kFinalState, io::final_state_bytes(n));
   if (!shared_flag(comm, !error.empty())) {
     try {
       write_dem_state((dir / io::kFinalState).string(), comm, dem, std::move(f), out);
