@@ -43,6 +43,7 @@ void print_dem_setup(const io::Job& job, const engine::dem::DemSystem& dem,
 ProgressReport::ProgressReport(const io::Job& job, const engine::dem::DemSystem& dem)
     : job_(job),
       start_(std::chrono::steady_clock::now()),
+      last_line_(start_),
       tau0_(dem.time()),
       settling_(dem.settled_since() >= 0.0),
       stages_(dem.stiffness_stages().size()) {}
@@ -50,8 +51,6 @@ ProgressReport::ProgressReport(const io::Job& job, const engine::dem::DemSystem&
 void ProgressReport::after_interval(const engine::dem::DemSystem& dem,
                                     const engine::dem::EquilibriumCheck& c) {
   const auto& o = job_.dem.options;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (!settling_ && dem.settled_since() >= 0.0)
     std::printf(
         "  settling    Phi drift below %g over %g tau at tau %.1f: drag %g / tau on the "
@@ -69,11 +68,25 @@ void ProgressReport::after_interval(const engine::dem::DemSystem& dem,
         engine::dem::time_step(o.law.at_level(now.level), o.time_step_fraction));
   }
   stages_ = stages.size();
+  line(dem, c);
+}
+
+void ProgressReport::heartbeat(const engine::dem::DemSystem& dem) {
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_line_).count() >=
+      job_.output.progress_seconds)
+    line(dem, dem.last_check());
+}
+
+void ProgressReport::line(const engine::dem::DemSystem& dem,
+                          const engine::dem::EquilibriumCheck& c) {
+  last_line_ = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(last_line_ - start_).count();
   std::printf(
       "  tau %8.1f  phi %.6f  stress err %.2e  KE/grain %.2e  max force %.2e  rattlers %zu  "
       "(%.0f s; at most %.0f s more to the cap)\n",
       dem.time(), dem.packing_fraction(), c.stress_error, c.kinetic_per_grain, c.max_force,
-      c.rattlers, elapsed, elapsed / (dem.time() - tau0_) * (job_.dem.max_time - dem.time()));
+      c.rattlers, elapsed,
+      dem.time() > tau0_ ? elapsed / (dem.time() - tau0_) * (job_.dem.max_time - dem.time()) : 0.0);
   std::fflush(stdout);
 }
 

@@ -29,10 +29,15 @@ class ProgressReport {
   /// After a run_until: the settling and stiffness events since the last call, then the line of
   /// Φ, the criteria and the time.
   void after_interval(const engine::dem::DemSystem& dem, const engine::dem::EquilibriumCheck& c);
+  /// Between intervals (a step observer): the same line, with the last check's criteria, once
+  /// `[output] progress_seconds` have passed without a line — a long interval still shows life.
+  void heartbeat(const engine::dem::DemSystem& dem);
 
  private:
+  void line(const engine::dem::DemSystem& dem, const engine::dem::EquilibriumCheck& c);
+
   const io::Job& job_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, last_line_;
   double tau0_;
   bool settling_;
   std::size_t stages_;

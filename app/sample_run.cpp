@@ -149,10 +149,15 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
                    const Start& s, Clock::time_point wall0, engine::dem::EquilibriumCheck& c) {
   const bool root = comm.rank() == 0;
   const double cap = job.dem.max_time;
+  // The observers below live in this function's frame: none outlives it.
+  struct ObserversCleared {
+    engine::dem::DemSystem& dem;
+    ~ObserversCleared() { dem.clear_step_observers(); }
+  } cleared{dem};
   std::optional<TrajectoryWriter> trajectory;
   if (job.output.trajectory_steps > 0) {
     trajectory.emplace((dir / io::kTrajectory).string(), comm, dem, job.to_toml(), dem.steps() > 0);
-    dem.set_step_observer(static_cast<std::uint64_t>(job.output.trajectory_steps),
+    dem.add_step_observer(static_cast<std::uint64_t>(job.output.trajectory_steps),
                           [&] { trajectory->frame(); });
   }
   // A checkpoint that cannot be written (no room, a failed write) is skipped with one line: the
@@ -194,6 +199,8 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
                   static_cast<double>(fs::file_size(file, ec)) / 1e6, seconds_since(t0));
   };
   ProgressReport progress(job, dem);
+  // Rank 0 alone polls its clock (it prints global values only: no communication).
+  if (root) dem.add_step_observer(64, [&] { progress.heartbeat(dem); });
   CheckpointClock clock(job.output, dem.steps());
   try {
     // A restart continues exactly where the checkpoint was taken: between two progress

@@ -27,7 +27,8 @@ int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& r) 
     return kBadInput;
   };
   engine::SeedSpec spec = job.seed_spec(sample);
-  spec.progress = [](const engine::SeedProgress& p) {  // a line every 10 s of a long phase
+  spec.progress_seconds = job.output.progress_seconds;
+  spec.progress = [](const engine::SeedProgress& p) {  // a line every progress_seconds
     if (p.run == 0)
       std::printf("  ... placement: %llu grains placed, %llu failed tries, %.0f s\n",
                   static_cast<unsigned long long>(p.done), static_cast<unsigned long long>(p.tries),

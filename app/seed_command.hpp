@@ -11,9 +11,9 @@
 
 namespace phistar::app {
 
-/// Runs the seeding stage of `job`, with a progress line every 10 s of a long phase; on an error
-/// traced to a job key prints it in the job-file format and returns 2; a collision target missed
-/// under [agitation] target_miss = "fail" returns 1; else returns 0 with `out` filled.
+/// Runs the seeding stage of `job`, with a progress line every progress_seconds of a long phase; on
+/// an error traced to a job key prints it in the job-file format and returns 2; a collision target
+/// missed under [agitation] target_miss = "fail" returns 1; else returns 0 with `out` filled.
 int seed_stage(const io::Job& job, std::uint64_t sample, engine::SeedReport& out);
 /// Prints the summary lines of a seeding run.
 void print_seed_summary(const io::Job& job, const engine::SeedReport& r);

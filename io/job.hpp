@@ -79,6 +79,7 @@ struct OutputSection {
   double checkpoint_minutes = 10.0;   ///< wall-clock minutes between checkpoints
   std::int64_t checkpoint_steps = 0;  ///< DEM steps between checkpoints
   std::int64_t trajectory_steps = 0;  ///< DEM steps between trajectory frames (0: none)
+  double progress_seconds = 10.0;     ///< longest wall-clock time between two progress lines
 };
 
 struct Job {

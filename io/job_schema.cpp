@@ -475,7 +475,7 @@ TableSpec series_table() {
 }
 
 TableSpec output_table() {
-  TableSpec t{"output", "Checkpoints and trajectory of the DEM stage", false, ""};
+  TableSpec t{"output", "Checkpoints, trajectory and progress lines", false, ""};
   t.keys = {
       number(
           "checkpoint_minutes", +[](Job& j) -> double& { return j.output.checkpoint_minutes; },
@@ -488,6 +488,11 @@ TableSpec output_table() {
           "trajectory_steps", +[](Job& j) -> std::int64_t& { return j.output.trajectory_steps; }, 0,
           static_cast<double>(INT64_MAX), "steps",
           "DEM steps between trajectory frames, 0: no trajectory", kOutputOnly),
+      number(
+          "progress_seconds", +[](Job& j) -> double& { return j.output.progress_seconds; },
+          closed(1, 86400), "s",
+          "longest wall-clock time between two progress lines of the seeding and DEM stages",
+          kOutputOnly),
   };
   return t;
 }

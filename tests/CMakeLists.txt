@@ -67,6 +67,9 @@ set_tests_properties(reliability_full_disk PROPERTIES LABELS "reliability" TIMEO
 add_test(NAME reliability_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_test.sh
          $<TARGET_FILE:phistar>)
 set_tests_properties(reliability_kill PROPERTIES LABELS "reliability" TIMEOUT 600)
+add_test(NAME reliability_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/progress_test.sh
+         $<TARGET_FILE:phistar>)
+set_tests_properties(reliability_progress PROPERTIES LABELS "reliability" TIMEOUT 300)
 
 # The committed .clang-format applied to every C++ source (Debian's clang-format 14; .ci/install-deps installs it).
 find_program(PHISTAR_CLANG_FORMAT NAMES clang-format clang-format-14)

@@ -157,12 +157,15 @@ class DemSystem {
   const DemParticles& particles() const { return p_; }
   const NeighbourList& neighbours() const { return list_; }
   Domain& domain() { return *domain_; }
-  /// Calls `observer` (collectively: every rank at the same step) after each step of run_until /
-  /// run_to_equilibrium whose count is a multiple of `every` (0: never) — for trajectory frames; it
-  /// must not change the system.
-  void set_step_observer(std::uint64_t every, std::function<void()> observer) {
-    observe_every_ = every, observer_ = std::move(observer);
+  /// Adds `observer`, called after each step of run_until / run_to_equilibrium whose count is a
+  /// multiple of `every` (> 0), on every rank at the same step: trajectory frames, the wall-clock
+  /// progress line. It must not change the system; one that communicates must do so on every rank.
+  void add_step_observer(std::uint64_t every, std::function<void()> observer) {
+    observers_.push_back({every, std::move(observer)});
   }
+  void clear_step_observers() { observers_.clear(); }
+  /// The last check (at the last multiple of kCheckInterval reached).
+  const EquilibriumCheck& last_check() const { return last_check_; }
   /// Holds the cell still (strain rates 0) from the next step on, or hands it back to the
   /// controller.
   void fix_cell(bool fixed) { cell_fixed_ = fixed; }
@@ -215,11 +218,15 @@ class DemSystem {
   EquilibriumCheck run_while(GoOn go_on);
   double m_min_ = 1.0, r_min_ = 0.5;  ///< of the smallest grains: the time step's contact duration
   std::uint64_t steps_ = 0;
-  std::uint64_t observe_every_ = 0;
-  std::function<void()> observer_;
+  struct StepObserver {
+    std::uint64_t every;
+    std::function<void()> call;
+  };
+  std::vector<StepObserver> observers_;
   void observed_step() {
     step();
-    if (observe_every_ && steps_ % observe_every_ == 0) observer_();
+    for (const auto& o : observers_)
+      if (steps_ % o.every == 0) o.call();
   }
 };
 
