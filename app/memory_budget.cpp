@@ -41,19 +41,55 @@ std::uint64_t available_memory() {
   return 0;
 }
 
-void check_memory(const io::Job& job, int ranks, bool seeding_only) {
+void check_seeding_memory(const io::Job& job) {
   const std::uint64_t have = available_memory();
-  const MemoryNeed need = memory_need(job, ranks);
-  const std::uint64_t want = seeding_only ? need.seeding : need.peak();
+  const std::uint64_t want = memory_need(job, 1).seeding;
   if (have == 0 || want <= have) return;
-  std::string what = "the seeding " + gigabytes(static_cast<double>(need.seeding));
-  if (!seeding_only)
-    what += ", the DEM stage on " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s " : " ") +
-            gigabytes(static_cast<double>(need.dem));
   throw std::runtime_error(job.file + ": " + std::to_string(job.system.composition.total()) +
                            " grains need about " + gigabytes(static_cast<double>(want)) +
-                           " of memory on rank 0 (" + what + "); this machine has " +
+                           " of memory to seed; this machine has " +
                            gigabytes(static_cast<double>(have)) + " available");
+}
+
+void check_run_memory(const std::vector<io::Job>& jobs, int ranks_per_sample,
+                      const decomposition::Communicator& world) {
+  // This rank's peak over the jobs, and the job that sets it (for the message).
+  const bool group_root = world.rank() % ranks_per_sample == 0;
+  double mine = 0.0;
+  std::size_t worst = 0;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const MemoryNeed m = memory_need(jobs[j], ranks_per_sample);
+    const double n = static_cast<double>(jobs[j].system.composition.total());
+    const double need =
+        group_root ? static_cast<double>(m.peak()) : kBase + kDemPerGrain * n / ranks_per_sample;
+    if (need > mine) mine = need, worst = j;
+  }
+  const decomposition::Communicator node = world.node();
+  double on_node = 0.0, roots = 0.0;
+  for (double x : node.allgather({mine})) on_node += x;
+  for (double x : node.allgather({group_root ? 1.0 : 0.0})) roots += x;
+  const double have = static_cast<double>(available_memory());
+  // Every rank learns every node's verdict: (short?, need, have, ranks, group roots, job) per rank.
+  const bool is_short = node.rank() == 0 && have > 0.0 && on_node > have;
+  const std::vector<double> all =
+      world.allgather({is_short ? 1.0 : 0.0, on_node, have, static_cast<double>(node.size()), roots,
+                       static_cast<double>(worst)});
+  for (std::size_t r = 0; r < all.size(); r += 6) {
+    if (all[r] == 0.0) continue;
+    const io::Job& job = jobs[static_cast<std::size_t>(all[r + 5])];
+    const auto ranks = static_cast<int>(all[r + 3]), seeding = static_cast<int>(all[r + 4]);
+    const MemoryNeed m = memory_need(job, ranks_per_sample);
+    const double share = kBase + kDemPerGrain *
+                                     static_cast<double>(job.system.composition.total()) /
+                                     ranks_per_sample;
+    throw std::runtime_error(
+        job.file + ": " + std::to_string(job.system.composition.total()) + " grains need about " +
+        gigabytes(all[r + 1]) + " of memory on the node of rank " + std::to_string(r / 6) + " (" +
+        std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "") + ", " + std::to_string(seeding) +
+        " of them seeding: " + gigabytes(static_cast<double>(m.peak())) + " on a seeding rank" +
+        (ranks > seeding ? ", " + gigabytes(share) + " on each other rank" : std::string()) +
+        "); it has " + gigabytes(all[r + 2]) + " available");
+  }
 }
 
 }  // namespace phistar::app

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
+#include "communicator.hpp"
 #include "job.hpp"
 
 namespace phistar::app {
@@ -22,11 +24,16 @@ MemoryNeed memory_need(const io::Job& job, int ranks);
 /// Bytes this machine can still give (MemAvailable of /proc/meminfo); 0 when unknown.
 std::uint64_t available_memory();
 
-/// Throws std::runtime_error, naming the estimate and what is available, when rank 0's need
-/// exceeds the memory available here: the seeding alone (`phistar seed`) or its peak over the
-/// seeding and the DEM stage on `ranks` ranks (`phistar run`). Rank 0's own need only: other ranks
-/// on its node (together up to 2.5 kB a grain when all share it), or other groups' rank 0 seeding
-/// at once in ensemble mode, are not counted.
-void check_memory(const io::Job& job, int ranks, bool seeding_only);
+/// `phistar seed` (one process): throws std::runtime_error, naming the estimate and what is
+/// available, when the seeding would need more memory than this machine has available.
+void check_seeding_memory(const io::Job& job);
+
+/// `phistar run`, collective over `world` (groups of `ranks_per_sample` consecutive ranks, each
+/// running the jobs one after another): every rank's peak — a group's rank 0 seeds and scatters,
+/// the others hold their share of the DEM stage — summed over the ranks of each node, against
+/// that node's available memory. Throws std::runtime_error on every rank, with the same message
+/// naming the first node that is short, its ranks and the estimate.
+void check_run_memory(const std::vector<io::Job>& jobs, int ranks_per_sample,
+                      const decomposition::Communicator& world);
 
 }  // namespace phistar::app

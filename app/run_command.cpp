@@ -29,7 +29,9 @@ fs::path series_dir(const std::string& outdir, const io::Job& job) {
 
 /// Prolog: rank 0 validates the job file (every series of a sweep) and the options; every rank then
 /// parses the same resolved texts, rank 0 included, so that all hold bitwise the same jobs. Rank 0
-/// alone keeps the sweep's values (for sweep.csv).
+/// alone keeps the sweep's values (for sweep.csv). Then every node's memory is checked, and only
+/// then does rank 0 check (or, with --overwrite, clear) the output folders: a refused run has
+/// written nothing.
 ExitStatus read_jobs(const RunRequest& request, int per_sample,
                      const decomposition::Communicator& world, std::vector<io::Job>& jobs) {
   const std::string& job_path = request.job_path;
@@ -47,18 +49,8 @@ ExitStatus read_jobs(const RunRequest& request, int per_sample,
       if (!fs::is_directory(outdir, ec) || fs::is_empty(outdir, ec))
         throw std::runtime_error("--resume: " + outdir + " holds no earlier run to continue");
     }
-    for (const auto& job : loaded) {
+    for (const auto& job : loaded)
       job.dem_options(), texts.push_back(job.to_toml()), labels.push_back(job.sweep_label);
-      check_memory(job, per_sample, false);
-    }
-    // Before any work: the folder holds this job's samples only, or is cleared.
-    if (request.overwrite) {
-      for (const auto& job : loaded) clear_series_folder(series_dir(outdir, job));
-      std::error_code ec;
-      fs::remove(fs::path(outdir) / io::kSweep, ec);
-    } else {
-      for (const auto& job : loaded) check_series_folder(job, series_dir(outdir, job));
-    }
   });
   if (status != ExitStatus::ok) return status;
   std::int32_t count = static_cast<std::int32_t>(texts.size());
@@ -73,7 +65,23 @@ ExitStatus read_jobs(const RunRequest& request, int per_sample,
       job.sweep = loaded[j].sweep, job.lines = loaded[j].lines;
     jobs.push_back(std::move(job));
   }
-  return ExitStatus::ok;
+  std::string memory;
+  try {
+    check_run_memory(jobs, per_sample, world);
+  } catch (const std::runtime_error& e) {  // (on every rank alike)
+    memory = e.what();
+  }
+  return rank0_try(world, [&] {
+    if (!memory.empty()) throw std::runtime_error(memory);
+    // Before any work: the folder holds this job's samples only, or is cleared.
+    if (request.overwrite) {
+      for (const auto& job : jobs) clear_series_folder(series_dir(outdir, job));
+      std::error_code ec;
+      fs::remove(fs::path(outdir) / io::kSweep, ec);
+    } else {
+      for (const auto& job : jobs) check_series_folder(job, series_dir(outdir, job));
+    }
+  });
 }
 
 }  // namespace

@@ -109,7 +109,7 @@ int seed_command(const std::string& job_path, const std::string& output, std::ui
   io::Job job;
   try {
     job = io::load_job(job_path);
-    check_memory(job, 1, true);
+    check_seeding_memory(job);
     // Before the work: ~70 B a grain (positions, velocities, diameter, species, id), a margin.
     io::check_writable(
         output, 100 * static_cast<std::uint64_t>(job.system.composition.total()) + (1u << 20));

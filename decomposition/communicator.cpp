@@ -88,6 +88,15 @@ Communicator Communicator::split(int colour) const {
   return Communicator(std::make_shared<const Handle>(out, true), rank, size);
 }
 
+Communicator Communicator::node() const {
+  MPI_Comm out;
+  MPI_Comm_split_type(handle_->comm, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &out);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(out, &rank);
+  MPI_Comm_size(out, &size);
+  return Communicator(std::make_shared<const Handle>(out, true), rank, size);
+}
+
 void Communicator::barrier() const { MPI_Barrier(handle_->comm); }
 
 void Communicator::abort(int code) const {

@@ -66,6 +66,9 @@ class Communicator {
   /// Collective: ranks with the same colour form a new communicator (ordered by their rank here),
   /// freed when its last copy goes (before MPI_Finalize).
   Communicator split(int colour) const;
+  /// Collective: the ranks of this communicator that share this rank's memory (its node), ordered
+  /// by their rank here.
+  Communicator node() const;
   int rank() const { return rank_; }
   int size() const { return size_; }
   /// The MPI_Comm and its ownership, defined in mpi_handle.hpp (which includes mpi.h) for the code

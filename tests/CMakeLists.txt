@@ -70,6 +70,11 @@ set_tests_properties(reliability_kill PROPERTIES LABELS "reliability" TIMEOUT 60
 add_test(NAME reliability_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/progress_test.sh
          $<TARGET_FILE:phistar>)
 set_tests_properties(reliability_progress PROPERTIES LABELS "reliability" TIMEOUT 300)
+add_test(NAME reliability_node_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/node_memory_test.sh
+         $<TARGET_FILE:phistar> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(reliability_node_memory PROPERTIES LABELS "reliability;mpi" TIMEOUT 300 PROCESSORS 2
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # The committed .clang-format applied to every C++ source (Debian's clang-format 14; .ci/install-deps installs it).
 find_program(PHISTAR_CLANG_FORMAT NAMES clang-format clang-format-14)
