@@ -13,6 +13,7 @@
 
 #include "checkpoint.hpp"
 #include "dem/dem_system.hpp"
+#include "disk_reservation.hpp"
 #include "job_identity.hpp"
 #include "mpi_domain.hpp"
 #include "partition_setup.hpp"
@@ -155,11 +156,6 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
     ~ObserversCleared() { dem.clear_step_observers(); }
   } cleared{dem};
   std::optional<TrajectoryWriter> trajectory;
-  if (job.output.trajectory_steps > 0) {
-    trajectory.emplace((dir / io::kTrajectory).string(), comm, dem, job.to_toml(), dem.steps() > 0);
-    dem.add_step_observer(static_cast<std::uint64_t>(job.output.trajectory_steps),
-                          [&] { trajectory->frame(); });
-  }
   // A checkpoint that cannot be written (no room, a failed write) is skipped with one line: the
   // run goes on, and the previous checkpoints stay.
   auto checkpoint = [&](bool at_cap) {
@@ -203,6 +199,12 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
   if (root) dem.add_step_observer(64, [&] { progress.heartbeat(dem); });
   CheckpointClock clock(job.output, dem.steps());
   try {
+    if (job.output.trajectory_steps > 0) {
+      trajectory.emplace((dir / io::kTrajectory).string(), comm, dem, job.to_toml(),
+                         dem.steps() > 0);
+      dem.add_step_observer(static_cast<std::uint64_t>(job.output.trajectory_steps),
+                            [&] { trajectory->frame(); });
+    }
     // A restart continues exactly where the checkpoint was taken: between two progress
     // intervals, after a check.
     if (dem.steps() == 0) c = dem.check();
@@ -219,6 +221,9 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
     }
   } catch (const engine::dem::BlowUpError& e) {  // every rank alike
     report_blow_up(dir, comm, dem, e.what(), e.pairs());
+    return ExitStatus::failure;
+  } catch (const io::NoRoomError& e) {  // the trajectory: every rank alike
+    if (root) std::fprintf(stderr, "error: %s; the sample's checkpoints are kept\n", e.what());
     return ExitStatus::failure;
   }
   // The loop took at least one step since its last checkpoint: a restart never begins at the cap

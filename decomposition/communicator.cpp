@@ -49,6 +49,10 @@ void sum_fixed(void* in, void* inout, int* len, MPI_Datatype*) {
 
 void set_transport_defaults() {
   setenv("OMPI_MCA_btl_vader_eager_limit", "32768", 0);  // 0: keep a value already set
+  // MPI-IO by ROMIO, not OMPIO: OMPIO's shared-file-pointer component opens a named semaphore per
+  // file *name* (/dev/shm/sem.OMPIO_final.h5.tmp): one process that dies inside that open leaves
+  // every later open of the name on the node waiting for ever, and its write errors go to stderr.
+  setenv("OMPI_MCA_io", "^ompio", 0);
 }
 
 MpiSession::MpiSession(int* argc, char*** argv) {

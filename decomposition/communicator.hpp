@@ -24,7 +24,8 @@ namespace phistar::decomposition {
 /// that size per neighbour per step (B10 on 2 ranks −8 %, N = 2916 +8–14 % particle-steps/s;
 /// RESULTS.md, ninth session). 32 KB is vader's default fragment size, so no larger buffers are
 /// allocated. Open MPI 5.0 renamed vader to sm and reads the vader_ names as aliases of the sm_
-/// ones; other MPI libraries ignore the variable.
+/// ones; other MPI libraries ignore the variable. MPI-IO goes through ROMIO rather than OMPIO
+/// (communicator.cpp says why).
 void set_transport_defaults();
 
 /// MPI_Init / MPI_Finalize for the lifetime of the object (one per process).

@@ -17,8 +17,8 @@ add_custom_target(phistar_revision
   BYPRODUCTS ${revision_source}
   COMMENT "phistar: reading the git revision")
 add_library(phistar_io job.cpp job_schema.cpp job_sweep.cpp job_identity.cpp checkpoint_file.cpp sample_files.cpp
-            h5md_file.cpp hdf5_errors.cpp state_validation.cpp xdmf.cpp trajectory_file.cpp text_file.cpp provenance.cpp
-            ${revision_source})
+            h5md_file.cpp hdf5_errors.cpp disk_reservation.cpp state_validation.cpp xdmf.cpp trajectory_file.cpp
+            text_file.cpp provenance.cpp ${revision_source})
 add_dependencies(phistar_io phistar_revision)
 target_include_directories(phistar_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phistar_io PUBLIC phistar_engine phistar_decomposition

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "disk_reservation.hpp"
 #include "hdf5_errors.hpp"
 #include "hdf5_handle.hpp"
 #include "mpi_handle.hpp"
@@ -306,6 +307,25 @@ void check_writable(const std::string& path, std::uint64_t bytes) {
   }
 }
 
+namespace {
+/// An upper bound of the file's size: its data, and per dataset its object header, attributes
+/// and B-tree room, with a margin (measured: final.h5 of 600 grains 119 kB, 27 kB of it
+/// metadata).
+std::uint64_t state_file_bytes(const StateFile& f, const Target& t) {
+  std::uint64_t data = t.total_rows * (6 * 8 + 8 + 4 + 8) +
+                       t.total_rows * 8 * (f.grain_values.size() + 3 * f.grain_vectors.size()) +
+                       t.total_contacts * (2 * 8 + 8) + f.job_text.size() +
+                       8 * f.observables.size();
+  std::size_t datasets = 16 + f.grain_values.size() + f.grain_vectors.size() +
+                         f.observables.size() + f.observable_arrays.size() +
+                         f.checkpoint_values.size() + f.checkpoint_integers.size();
+  for (const auto& [name, values] : f.observable_arrays) data += 8 * values.size();
+  for (const auto& [name, values] : f.checkpoint_values) data += 8 * values.size();
+  for (const auto& [name, values] : f.checkpoint_integers) data += 8 * values.size();
+  return data + data / 4 + 4096 * datasets + (256u << 10);
+}
+}  // namespace
+
 void write_state_file(const std::string& path, const StateFile& f, const FileSlice* slice) {
   const bool parallel = slice != nullptr;
   const MPI_Comm comm = parallel ? decomposition::native(*slice->comm) : MPI_COMM_NULL;
@@ -344,6 +364,12 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     t.dxpl = dxpl;
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
                 "create " + tmp);
+    // The whole file's blocks before any of it is written (disk_reservation.hpp); all writers
+    // stop together when there is no room.
+    std::string no_room;
+    if (t.first) no_room = reserve_file_space(tmp, state_file_bytes(f, t));
+    if (parallel ? slice->comm->any(!no_room.empty()) : !no_room.empty())
+      throw std::runtime_error(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
     hdf5::write_h5md_header(file);
     {
       Handle particles = group(file, "particles");
@@ -415,6 +441,7 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     throw std::runtime_error(error.empty() ? path + ": the write failed on another rank" : error);
   }
   std::int32_t renamed = 1;
+  if (t.first) release_file_space(tmp);
   if (t.first && std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     renamed = 0;

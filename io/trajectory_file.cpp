@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <span>
 
+#include "disk_reservation.hpp"
 #include "hdf5_handle.hpp"
 
 namespace phistar::io {
@@ -92,10 +94,15 @@ const char* const kElements[] = {"/particles/all/position", "/particles/all/box/
 void create_trajectory(const std::string& path, const FileSlice& slice,
                        const TrajectoryGrains& rows, const std::string& job_text) {
   const std::string tmp = path + ".tmp";
-  {
+  try {
     Access access(slice);
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.fapl), H5Fclose,
                 "create " + tmp);
+    std::string no_room;  // (disk_reservation.hpp)
+    if (slice.first)
+      no_room = reserve_file_space(tmp, 20 * slice.total_rows + job_text.size() + (256u << 10));
+    if (slice.comm->any(!no_room.empty()))
+      throw NoRoomError(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
     hdf5::Target t;
     t.dxpl = access.dxpl, t.first = slice.first;
     hdf5::write_h5md_header(file);
@@ -118,6 +125,9 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
     Handle par = group(file, "parameters");
     hdf5::write_string_dataset(par, "job", job_text, t);
     hdf5::write_provenance(par, this_build(), t);
+  } catch (const NoRoomError&) {  // (the file is closed by now)
+    if (slice.first) std::remove(tmp.c_str());
+    throw;
   }
   std::int32_t renamed = 1;
   if (slice.first && std::rename(tmp.c_str(), path.c_str()) != 0) renamed = 0;
@@ -127,6 +137,17 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
 
 void append_trajectory_frame(const std::string& path, const FileSlice& slice,
                              const TrajectoryFrame& f) {
+  // Room for the frame (two, for the chunks and B-tree nodes it may add) before HDF5 writes any
+  // of it: disk_reservation.hpp.
+  std::string no_room;
+  if (slice.first) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    no_room =
+        reserve_file_space(path, (ec ? 0 : size) + 2 * (24 * slice.total_rows + 256) + (64u << 10));
+  }
+  if (slice.comm->any(!no_room.empty()))
+    throw NoRoomError(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
   Access access(slice);
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.fapl), H5Fclose, "open " + path);
   const hsize_t frame = frames_of(file, "/particles/all/position/value"), frames = frame + 1;

@@ -70,6 +70,14 @@ set_tests_properties(reliability_kill PROPERTIES LABELS "reliability" TIMEOUT 60
 add_test(NAME reliability_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/progress_test.sh
          $<TARGET_FILE:phistar>)
 set_tests_properties(reliability_progress PROPERTIES LABELS "reliability" TIMEOUT 300)
+# Write faults on demand (LD_PRELOAD), for reliability_write_faults. Not in the sanitizer pass: ASan must be the
+# first library loaded.
+add_library(failing_writes MODULE reliability/failing_writes.cpp)
+target_link_libraries(failing_writes PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME reliability_write_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/write_faults_test.sh
+         $<TARGET_FILE:phistar> ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:failing_writes>)
+set_tests_properties(reliability_write_faults PROPERTIES LABELS "reliability;mpi" TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 add_test(NAME reliability_node_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/node_memory_test.sh
          $<TARGET_FILE:phistar> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(reliability_node_memory PROPERTIES LABELS "reliability;mpi" TIMEOUT 300 PROCESSORS 2
