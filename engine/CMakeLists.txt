@@ -14,6 +14,7 @@ add_library(phistar_engine
   dem/contact_forces.cpp
   dem/grain_forces.cpp
   dem/contact_network.cpp
+  dem/force_balance.cpp
   dem/statistics.cpp
   dem/bond_order.cpp
   dem/pair_correlation.cpp

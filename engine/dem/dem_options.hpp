@@ -49,7 +49,9 @@ struct DemOptions {
   /// paper).
   double initial_velocity_scale = 0.0;
   EquilibriumTolerances tolerances;  ///< the criteria (docs/protocol.md §3)
-  double phi_drift_window = 10.0;    ///< τ over which the Φ drift criterion is measured
+  /// The net force that tolerances.force bounds (force_balance.hpp).
+  ForceCriterion force_criterion = ForceCriterion::total;
+  double phi_drift_window = 10.0;  ///< τ over which the Φ drift criterion is measured
   /// Settling: once |ΔΦ| over phi_drift_window falls below settle_drift, a drag of rate
   /// settle_damping (1/τ) acts on the fluctuating velocities until the end (0: plain damped
   /// dynamics throughout). Contact dashpots damp a mode of frequency ω at a rate ∝ ω², so the soft

@@ -3,6 +3,7 @@
 #include "dem/spatial_order.hpp"
 
 #include "dem/contact_network.hpp"
+#include "dem/force_balance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -315,6 +316,8 @@ EquilibriumCheck DemSystem::check() {
     max_force = std::max(max_force, f / (mean_diameter_ * mean_diameter_));
     for (std::size_t k = net.begin(i); k < net.end(i); ++k) contacts += !rattler[net.partner[k]];
   }
+  if (options_.force_criterion == ForceCriterion::elastic)
+    max_force = max_elastic_imbalance(p_, cell_, net, law_) / (mean_diameter_ * mean_diameter_);
   domain_->sum(std::span<FixedPoint>(&kinetic, 1));
   c.rattlers = static_cast<std::size_t>(domain_->sum(rattlers));
   c.contacts = static_cast<std::size_t>(domain_->sum(contacts)) / 2;

@@ -14,6 +14,12 @@
 
 namespace phistar::engine::dem {
 
+/// Which net force on a grain the force criterion bounds (force_balance.hpp).
+enum class ForceCriterion {
+  total,    ///< the dynamics' net force, the contact dashpots included
+  elastic,  ///< the contact forces at zero overlap rate alone: a static equilibrium
+};
+
 struct EquilibriumTolerances {
   double force = 1e-4;      ///< max |net force| on a non-rattler / (P ⟨d⟩²)
   double stress = 1e-4;     ///< max |σ_aa / σ*_a − 1|

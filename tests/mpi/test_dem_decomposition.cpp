@@ -309,6 +309,32 @@ TEST(Decomposition, TrajectoryIsBitwiseTheSameOnOneAndTwoRanksAndEveryGrainOwned
   }
 }
 
+// The static-equilibrium criterion sums each grain's elastic forces over its partners in gid order:
+// the same bits whatever rank holds the partners. (500 equal grains grown to Φ = 0.63: a contact
+// network within 4000 steps.)
+TEST(Decomposition, TheElasticForceCriterionIsTheSameBitsOnOneAndTwoRanks) {
+  const auto world = Communicator::world();
+  SeedSpec spec;
+  spec.composition = binary_composition(500, 1.0, 0.0);
+  spec.phi0 = 0.05, spec.phi1 = 0.63, spec.growth_rate = 0.01;
+  HardSphereState seed = run_seeding(spec).state;
+  DemOptions options;
+  options.force_criterion = ForceCriterion::elastic;
+  DemSystem reference(seed, options);
+  for (int k = 0; k < 4000; ++k) reference.step();
+  const EquilibriumCheck ref_check = reference.check();
+  EXPECT_GT(ref_check.max_force, 0.0) << ref_check.rattlers << " rattlers";
+  if (world.rank() != 0) seed = {};
+  for (const auto& layout : two_rank_layouts()) {
+    decomposition::MpiDomain domain(world, layout.partition);
+    DemSystem dem(seed, options, domain);
+    for (int k = 0; k < 4000; ++k) dem.step();
+    const EquilibriumCheck c = dem.check();
+    SCOPED_TRACE(layout.name);
+    EXPECT_EQ(differ(&c.max_force, &ref_check.max_force, sizeof(double)), 0);
+  }
+}
+
 namespace {
 /// Checkpoint / restart at the engine level: 2 ranks run `half` of `steps` steps (a check every
 /// 250), save, and the saved state is continued on 2 ranks (grains all handed to rank 0, as from a
