@@ -45,7 +45,7 @@ std::optional<Restart> find_checkpoint(const fs::path& dir, const decomposition:
       const auto block = decomposition::GidBlock::of(comm, io::state_file_rows(path));
       r.checkpoint = io::read_checkpoint(path, block.first, block.count);
       if (r.checkpoint.sample != sample) throw std::runtime_error("made for another sample");
-      if (io::parse_job(r.checkpoint.job_text, path).restart_identity() != identity)
+      if (io::parse_stored_job(r.checkpoint.job_text, path).restart_identity() != identity)
         throw std::runtime_error("made by a different job (the resolved jobs differ)");
     } catch (const std::exception& e) {
       why = e.what();

@@ -67,7 +67,7 @@ void check_series_folder(const io::Job& job, const fs::path& series_dir) {
     std::vector<std::string> differ;
     std::string theirs;
     try {
-      const io::Job other = io::parse_job(*text, (dir / io::kJobFile).string());
+      const io::Job other = io::parse_stored_job(*text, (dir / io::kJobFile).string());
       theirs = " '" + other.name + "'";
       differ = io::identity_differences(job, other);
     } catch (const std::exception& e) {

@@ -33,7 +33,7 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
         throw std::runtime_error(
             state_path + ": not a DEM final state (no /observables/equilibrated): a seed file?");
       job_text = f.job_text;
-      options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
+      options = io::parse_stored_job(job_text, state_path + ":/parameters/job").dem_options();
       edges = f.edges;
       for (int a = 0; a < 3; ++a)
         if (auto it = f.observables.find("strain_rate_" + std::to_string(a + 1));
@@ -50,7 +50,8 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   comm.broadcast(job_text);
   comm.broadcast(edges);
   comm.broadcast(rate);
-  if (!root) options = io::parse_job(job_text, state_path + ":/parameters/job").dem_options();
+  if (!root)
+    options = io::parse_stored_job(job_text, state_path + ":/parameters/job").dem_options();
   options.initial_velocity_scale = 1.0;  // the stored velocities as they are
   // The forces at the stiffness the state was left at (a stiffness continuation cut short by the
   // cap ends softer than the job's κ), without a continuation of its own.

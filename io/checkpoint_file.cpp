@@ -148,7 +148,7 @@ Checkpoint read_checkpoint(const std::string& path, std::uint64_t first, std::ui
       s.stages.push_back({stages[k], stages[k + 1], static_cast<std::uint64_t>(stages[k + 2])});
   }
   if (r.format < 6) {
-    const auto& o = parse_job(f.job_text, path + ":/parameters/job").dem.options;
+    const auto& o = parse_stored_job(f.job_text, path + ":/parameters/job").dem.options;
     // Before format 6 the prescribed stresses were absolute (the unit was 1, not the smallest of
     // them): a state made under others than (1, …) cannot go on under today's meaning.
     if (const double scale = engine::dem::stress_scale(o.target_stress); scale != 1.0)

@@ -293,6 +293,15 @@ Job parse_table(const toml::table& root, const std::string& name,
   return job;
 }
 
+Job parse_stored_job(const std::string& text, const std::string& name) {
+  toml::table root = parse_toml(text, name);
+  for (const TableSpec& spec : job_schema())
+    if (toml::table* table = root[spec.name].as_table())
+      for (const KeySpec& k : spec.keys)
+        if (!k.legacy.empty() && !table->contains(k.name)) table->insert(k.name, k.legacy);
+  return parse_table(root, name);
+}
+
 engine::dem::DemOptions Job::dem_options() const {
   if (!has_dem)
     throw JobError(file, 1, "dem", "",

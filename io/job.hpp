@@ -120,6 +120,11 @@ Job load_job(const std::string& path);
 /// Parses and validates job text; `name` is the file name used in messages. Throws JobError.
 Job parse_job(const std::string& text, const std::string& name);
 
+/// Parses a resolved job read back from a file phistar wrote (a sample folder's job.toml, a state
+/// file's /parameters/job): a key it lacks that has a KeySpec::legacy value was added after the
+/// file was written, and takes that value — what the writing version did — not today's default.
+Job parse_stored_job(const std::string& text, const std::string& name);
+
 /// A job file with a [sweep] table — dotted job keys with lists of values, e.g. `"system.n" = [352,
 /// 704, 1372]` — expands into one job per combination (Cartesian product, the first key varying
 /// slowest), each validated in full (an invalid value is reported at its line in the sweep); each

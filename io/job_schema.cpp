@@ -418,13 +418,18 @@ TableSpec dem_table() {
       number(
           "force_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.force; },
           above(0, 1), "P⟨d⟩²", "max net force on a non-rattler"),
-      choice<engine::dem::ForceCriterion>(
-          "force_criterion",
-          {{"total", engine::dem::ForceCriterion::total},
-           {"elastic", engine::dem::ForceCriterion::elastic}},
-          +[](Job& j) -> engine::dem::ForceCriterion& { return j.dem.options.force_criterion; },
-          "the net force that force_tolerance bounds: the dynamics' (contact dashpots included) "
-          "or the elastic contact forces alone (a static equilibrium)"),
+      [] {
+        KeySpec k = choice<engine::dem::ForceCriterion>(
+            "force_criterion",
+            {{"elastic", engine::dem::ForceCriterion::elastic},
+             {"total", engine::dem::ForceCriterion::total}},
+            +[](Job& j) -> engine::dem::ForceCriterion& { return j.dem.options.force_criterion; },
+            "the net force that force_tolerance bounds: the elastic contact forces alone (a "
+            "static equilibrium) or the dynamics' net force, dashpots included (phistar's "
+            "criterion before 2026-12-20, which files written without this key used)");
+        k.legacy = "total";
+        return k;
+      }(),
       number(
           "stress_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.stress; },
           above(0, 1), "", "max |σ_aa/σ*_a − 1|"),

@@ -52,6 +52,10 @@ struct KeySpec {
   /// Whether the key changes the trajectory of a sample: a checkpoint continues only under a job
   /// whose trajectory keys all agree (name, output, the time cap and the MPI split do not).
   bool trajectory = true;
+  /// For a key added with a default other than what phistar did before it existed: that older
+  /// behaviour, as the key's string value. A resolved job read back from a file phistar wrote
+  /// (parse_stored_job) that lacks the key was written before it, so it takes this value.
+  std::string legacy{};
 };
 
 /// Consistency rules of a table, run once its keys are read: they can ask whether a key was

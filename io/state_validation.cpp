@@ -37,7 +37,7 @@ void validate_state(const StateFile& f, const std::string& path, std::uint64_t f
 
   Job job;
   try {
-    job = parse_job(f.job_text, path + ":/parameters/job");
+    job = parse_stored_job(f.job_text, path + ":/parameters/job");
   } catch (const std::exception& e) {
     refuse(path, "/parameters/job", std::string("not a valid job: ") + e.what());
   }

@@ -50,7 +50,7 @@ struct DemOptions {
   double initial_velocity_scale = 0.0;
   EquilibriumTolerances tolerances;  ///< the criteria (docs/protocol.md §3)
   /// The net force that tolerances.force bounds (force_balance.hpp).
-  ForceCriterion force_criterion = ForceCriterion::total;
+  ForceCriterion force_criterion = ForceCriterion::elastic;
   double phi_drift_window = 10.0;  ///< τ over which the Φ drift criterion is measured
   /// Settling: once |ΔΦ| over phi_drift_window falls below settle_drift, a drag of rate
   /// settle_damping (1/τ) acts on the fluctuating velocities until the end (0: plain damped

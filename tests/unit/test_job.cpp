@@ -128,6 +128,26 @@ TEST(ResolvedJob, AboveKappa1e4TheCompactionStartsWithAContinuationFrom1e4Unless
   EXPECT_EQ(resolved.dem_options().continuation_start, 1e4);  // the resolved job says what ran
 }
 
+// A key added with a new default: a job file that leaves it out gets today's default; a resolved
+// job read back from an older file (which lacks it) gets what that version did, so that its
+// samples and checkpoints are told apart from today's.
+TEST(ResolvedJob, AStoredJobWrittenBeforeAKeyExistedTakesTheOlderBehaviour) {
+  const std::string file =
+      phistar::testing::fixture_text("jobs/small_growth.toml") + "[dem]\nstiffness = 1e4\n";
+  const io::Job today = io::parse_job(file, "today.toml");
+  EXPECT_EQ(today.dem_options().force_criterion, engine::dem::ForceCriterion::elastic);
+  std::string old = today.to_toml();  // as an older phistar wrote it: no force_criterion line
+  const auto at = old.find("force_criterion = ");
+  ASSERT_NE(at, std::string::npos);
+  old.erase(at, old.find('\n', at) + 1 - at);
+  const io::Job stored = io::parse_stored_job(old, "sample-0000/job.toml");
+  EXPECT_EQ(stored.dem_options().force_criterion, engine::dem::ForceCriterion::total);
+  EXPECT_NE(io::identity_digest(stored), io::identity_digest(today));
+  // A stored job that has the key keeps its value.
+  EXPECT_EQ(io::parse_stored_job(today.to_toml(), "job.toml").dem_options().force_criterion,
+            engine::dem::ForceCriterion::elastic);
+}
+
 TEST(ResolvedJob, ExplicitSpeciesAreSortedAndNormalised) {
   const io::Job j = io::load_job(phistar::testing::fixture("jobs/two_species.toml").string());
   ASSERT_EQ(j.system.composition.species.size(), 2u);
