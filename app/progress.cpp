@@ -72,8 +72,9 @@ void ProgressReport::after_interval(const engine::dem::DemSystem& dem,
 }
 
 void ProgressReport::heartbeat(const engine::dem::DemSystem& dem) {
-  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_line_).count() >=
-      job_.output.progress_seconds)
+  if (dem.has_check() &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_line_).count() >=
+          job_.output.progress_seconds)
     line(dem, dem.last_check());
 }
 

@@ -195,8 +195,9 @@ ExitStatus compact(const io::Job& job, const fs::path& dir, std::uint64_t sample
                   static_cast<double>(fs::file_size(file, ec)) / 1e6, seconds_since(t0));
   };
   ProgressReport progress(job, dem);
-  // Rank 0 alone polls its clock (it prints global values only: no communication).
-  if (root) dem.add_step_observer(64, [&] { progress.heartbeat(dem); });
+  // Rank 0 alone reads its clock, after every step (it prints global values only: no
+  // communication).
+  if (root) dem.add_step_observer(1, [&] { progress.heartbeat(dem); });
   CheckpointClock clock(job.output, dem.steps());
   try {
     if (job.output.trajectory_steps > 0) {

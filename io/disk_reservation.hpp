@@ -17,11 +17,12 @@ struct NoRoomError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reserves `bytes` of disk for the file at `path` (already created) without changing its size
-/// (fallocate, FALLOC_FL_KEEP_SIZE). Returns "" when reserved, or when the file system cannot
-/// reserve (nothing is promised then); otherwise why not ("no room on the disk for its 0.6 MB
-/// (No space left on device)", a quota).
-std::string reserve_file_space(const std::string& path, std::uint64_t bytes);
+/// Reserves the disk blocks of bytes [offset, offset + bytes) of the file at `path` (already
+/// created) without changing its size (fallocate, FALLOC_FL_KEEP_SIZE). Returns "" when reserved,
+/// or when the file system cannot reserve (nothing is promised then); otherwise, for a lack of
+/// room or a quota, why ("no room on the disk for its 0.6 MB (No space left on device)"). A
+/// failed reservation may hold part of the blocks: release_file_space gives them back.
+std::string reserve_file_space(const std::string& path, std::uint64_t offset, std::uint64_t bytes);
 
 /// Gives back the reserved blocks beyond the end of the finished file (a truncation to its own
 /// size). Errors are ignored: the file is whole either way.

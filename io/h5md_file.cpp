@@ -367,7 +367,7 @@ void write_state_file(const std::string& path, const StateFile& f, const FileSli
     // The whole file's blocks before any of it is written (disk_reservation.hpp); all writers
     // stop together when there is no room.
     std::string no_room;
-    if (t.first) no_room = reserve_file_space(tmp, state_file_bytes(f, t));
+    if (t.first) no_room = reserve_file_space(tmp, 0, state_file_bytes(f, t));
     if (parallel ? slice->comm->any(!no_room.empty()) : !no_room.empty())
       throw std::runtime_error(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
     hdf5::write_h5md_header(file);

@@ -353,7 +353,14 @@ std::string Job::to_toml() const {
 }
 
 std::string Job::restart_identity() const {
-  return render_job(*this, [](const KeySpec& k) { return k.trajectory; });
+  // A key at its legacy value is left out: the job then has the identity of the same job written
+  // before the key existed (whose folders, checkpoints and result.json carry that identity).
+  return render_job(*this, [this](const KeySpec& k) {
+    if (!k.trajectory) return false;
+    if (k.legacy.empty()) return true;
+    const KeyValue v = k.get(*this);
+    return !(std::holds_alternative<std::string>(v) && std::get<std::string>(v) == k.legacy);
+  });
 }
 
 }  // namespace phistar::io

@@ -110,7 +110,8 @@ struct Job {
   /// The resolved job as TOML text (every key explicit); parsing it gives the same Job.
   std::string to_toml() const;
   /// The resolved job's keys that change a sample's trajectory (KeySpec::trajectory), as TOML: a
-  /// checkpoint continues under any job of the same identity.
+  /// checkpoint continues under any job of the same identity. A key at its KeySpec::legacy value is
+  /// left out, so that such a job is the same job as before the key existed.
   std::string restart_identity() const;
 };
 

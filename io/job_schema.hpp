@@ -53,8 +53,9 @@ struct KeySpec {
   /// whose trajectory keys all agree (name, output, the time cap and the MPI split do not).
   bool trajectory = true;
   /// For a key added with a default other than what phistar did before it existed: that older
-  /// behaviour, as the key's string value. A resolved job read back from a file phistar wrote
-  /// (parse_stored_job) that lacks the key was written before it, so it takes this value.
+  /// behaviour, as the key's value (string and choice keys only). A resolved job read back from a
+  /// file phistar wrote (parse_stored_job) that lacks the key was written before it, so it takes
+  /// this value; and the restart identity leaves the key out at this value.
   std::string legacy{};
 };
 

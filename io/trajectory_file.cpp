@@ -100,7 +100,7 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
                 "create " + tmp);
     std::string no_room;  // (disk_reservation.hpp)
     if (slice.first)
-      no_room = reserve_file_space(tmp, 20 * slice.total_rows + job_text.size() + (256u << 10));
+      no_room = reserve_file_space(tmp, 0, 20 * slice.total_rows + job_text.size() + (256u << 10));
     if (slice.comm->any(!no_room.empty()))
       throw NoRoomError(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
     hdf5::Target t;
@@ -135,19 +135,9 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
   if (!renamed) throw std::runtime_error(path + ": cannot rename the new trajectory into place");
 }
 
-void append_trajectory_frame(const std::string& path, const FileSlice& slice,
-                             const TrajectoryFrame& f) {
-  // Room for the frame (two, for the chunks and B-tree nodes it may add) before HDF5 writes any
-  // of it: disk_reservation.hpp.
-  std::string no_room;
-  if (slice.first) {
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    no_room =
-        reserve_file_space(path, (ec ? 0 : size) + 2 * (24 * slice.total_rows + 256) + (64u << 10));
-  }
-  if (slice.comm->any(!no_room.empty()))
-    throw NoRoomError(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
+namespace {
+/// One frame, appended by every writer (the file closed on return).
+void write_frame(const std::string& path, const FileSlice& slice, const TrajectoryFrame& f) {
   Access access(slice);
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.fapl), H5Fclose, "open " + path);
   const hsize_t frame = frames_of(file, "/particles/all/position/value"), frames = frame + 1;
@@ -168,6 +158,25 @@ void append_trajectory_frame(const std::string& path, const FileSlice& slice,
   put(file, "/observables/stress/value", frames, frame, 0, mine ? 3 : 0, H5T_NATIVE_DOUBLE,
       f.stress.data(), access.dxpl);
   check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + path);
+}
+}  // namespace
+
+void append_trajectory_frame(const std::string& path, const FileSlice& slice,
+                             const TrajectoryFrame& f) {
+  // Room for the frame (twice its data, for the chunks and B-tree nodes it may add) past the
+  // file's end before HDF5 writes any of it (disk_reservation.hpp); given back once it is closed.
+  std::string no_room;
+  if (slice.first) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    no_room =
+        reserve_file_space(path, ec ? 0 : size, 2 * (24 * slice.total_rows + 256) + (64u << 10));
+    if (!no_room.empty()) release_file_space(path);
+  }
+  if (slice.comm->any(!no_room.empty()))
+    throw NoRoomError(path + ": " + (no_room.empty() ? "no room on the disk" : no_room));
+  write_frame(path, slice, f);
+  if (slice.first) release_file_space(path);
 }
 
 std::uint64_t truncate_trajectory(const std::string& path, std::int64_t last_step) {

@@ -158,14 +158,16 @@ class DemSystem {
   const NeighbourList& neighbours() const { return list_; }
   Domain& domain() { return *domain_; }
   /// Adds `observer`, called after each step of run_until / run_to_equilibrium whose count is a
-  /// multiple of `every` (> 0), on every rank at the same step: trajectory frames, the wall-clock
-  /// progress line. It must not change the system; one that communicates must do so on every rank.
+  /// multiple of `every` (0: never), on the ranks that added it: trajectory frames (every rank),
+  /// the wall-clock progress line (rank 0). It must not change the system; one that communicates
+  /// must be added on every rank.
   void add_step_observer(std::uint64_t every, std::function<void()> observer) {
-    observers_.push_back({every, std::move(observer)});
+    if (every > 0) observers_.push_back({every, std::move(observer)});
   }
   void clear_step_observers() { observers_.clear(); }
-  /// The last check (at the last multiple of kCheckInterval reached).
+  /// The last check (at the last multiple of kCheckInterval reached), when there is one.
   const EquilibriumCheck& last_check() const { return last_check_; }
+  bool has_check() const { return has_check_; }
   /// Holds the cell still (strain rates 0) from the next step on, or hands it back to the
   /// controller.
   void fix_cell(bool fixed) { cell_fixed_ = fixed; }

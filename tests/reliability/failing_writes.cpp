@@ -4,7 +4,9 @@
 //  - PHISTAR_FAIL_RESERVE set: reserving their disk space (fallocate) fails with ENOSPC, as on a
 //    disk that filled between the free-space check and the write;
 //  - PHISTAR_FAIL_AFTER=B: once B bytes have been written to them, every write fails with ENOSPC
-//    (what a file system without fallocate does when it fills during the write).
+//    (what a file system without fallocate does when it fills during the write);
+//  - PHISTAR_RESERVE_LOG=FILE: every reservation of them that goes ahead is logged there, one line
+//    "PATH OFFSET LENGTH RC" (so that a test knows one was made).
 #include <dlfcn.h>
 #include <fcntl.h>
 #include <fnmatch.h>
@@ -42,6 +44,21 @@ bool refuse(int fd, size_t bytes) {
   return false;
 }
 
+/// Appends "path offset length rc" to PHISTAR_RESERVE_LOG (when set) for a targeted fd.
+void log_reservation(int fd, long long offset, long long length, int rc) {
+  const char* log = std::getenv("PHISTAR_RESERVE_LOG");
+  if (!log || !targeted(fd)) return;
+  char link[64], path[4096];
+  std::snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  const ssize_t n = readlink(link, path, sizeof path - 1);
+  if (n <= 0) return;
+  path[n] = '\0';
+  if (FILE* out = std::fopen(log, "a")) {
+    std::fprintf(out, "%s %lld %lld %d\n", path, offset, length, rc);
+    std::fclose(out);
+  }
+}
+
 size_t total(const iovec* iov, int n) {
   size_t s = 0;
   for (int i = 0; i < n; ++i) s += iov[i].iov_len;
@@ -77,10 +94,14 @@ ssize_t pwritev64(int fd, const iovec* iov, int n, off64_t offset) {
 }
 int fallocate(int fd, int mode, off_t offset, off_t len) {
   if (std::getenv("PHISTAR_FAIL_RESERVE") && targeted(fd)) return errno = ENOSPC, -1;
-  return NEXT(fallocate)(fd, mode, offset, len);
+  const int rc = NEXT(fallocate)(fd, mode, offset, len);
+  log_reservation(fd, offset, len, rc);
+  return rc;
 }
 int fallocate64(int fd, int mode, off64_t offset, off64_t len) {
   if (std::getenv("PHISTAR_FAIL_RESERVE") && targeted(fd)) return errno = ENOSPC, -1;
-  return NEXT(fallocate64)(fd, mode, offset, len);
+  const int rc = NEXT(fallocate64)(fd, mode, offset, len);
+  log_reservation(fd, offset, len, rc);
+  return rc;
 }
 }

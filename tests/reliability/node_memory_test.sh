@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The memory estimate counts every rank of a node: a job whose seeding rank alone would fit here, but not
 # with the second rank's share of the DEM stage beside it, is refused under `mpirun -n 2` (exit 2, one line
-# naming the node's ranks), before anything is allocated or written; the same job is accepted by the check
-# on one rank. N is chosen from this machine's MemAvailable (rank 0 alone needs about 3/4 of it).
+# naming the node's ranks), before anything is allocated or written (an estimate of rank 0's need alone would
+# have let it start). N is chosen from this machine's MemAvailable (rank 0 alone needs about 3/4 of it).
 set -u
 phistar=$1
 mpiexec=$2

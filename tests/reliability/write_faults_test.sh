@@ -21,7 +21,7 @@ PHISTAR_FAIL_PATH='*/checkpoint-*.h5.tmp' PHISTAR_FAIL_RESERVE=1 LD_PRELOAD=$inj
   "$phistar" run "$work/job.toml" -o "$work/cp" > "$work/cp.log" 2> "$work/cp.err"; rc=$?
 check "no room for a checkpoint: SKIPPED in one line, the run goes on to its end" \
   "[ $rc -eq 3 ] && grep -q 'checkpoint  SKIPPED at .*no room on the disk for its' '$work/cp.log' && [ -s '$work/cp/sample-0000/final.h5' ] && [ ! -s '$work/cp.err' ]"
-check "and no checkpoint or temporary is left of the skipped ones" \
+check "and no temporary is left of the skipped ones" \
   "! ls '$work/cp/sample-0000/' | grep -q 'tmp'"
 
 for ranks in 1 2; do
@@ -43,10 +43,15 @@ for file in trajectory.h5 trajectory.h5.tmp; do
 done
 # With room again, the rerun continues from the last checkpoint and ends bitwise on an uninterrupted run.
 "$phistar" run "$work/job.toml" -o "$work/final1" > "$work/again.log" 2>&1
-"$phistar" run "$work/job.toml" -o "$work/reference" > /dev/null 2>&1
+PHISTAR_FAIL_PATH='*/final.h5.tmp' PHISTAR_RESERVE_LOG=$work/reserved.log LD_PRELOAD=$injector \
+  "$phistar" run "$work/job.toml" -o "$work/reference" > /dev/null 2>&1
 check "with room again, the rerun continues and ends bitwise on the uninterrupted run" \
   "grep -q 'continuing from checkpoint-' '$work/again.log' && h5diff --exclude-path /parameters '$work/reference/sample-0000/final.h5' '$work/final1/sample-0000/final.h5' > /dev/null"
-# A finished file takes its own size on the disk: the reservation's surplus is given back.
-check "the reservation's surplus is given back (final.h5's blocks ≈ its size)" \
-  "[ \$(( \$(stat -c '%b*%B' '$work/reference/sample-0000/final.h5') )) -lt \$(( \$(stat -c %s '$work/reference/sample-0000/final.h5') + 65536 )) ]"
+# The final write reserved more than the file needs (logged by the injector, which lets it through), and the
+# finished file takes its own size on the disk: the surplus is given back.
+size=$(stat -c %s "$work/reference/sample-0000/final.h5")
+check "final.h5's disk space was reserved, more than its size ($size B)" \
+  "awk -v s=$size '\$4 == 0 && \$3 > s { ok = 1 } END { exit !ok }' '$work/reserved.log'"
+check "and the surplus is given back (its blocks ≈ its size)" \
+  "[ \$(( \$(stat -c '%b*%B' '$work/reference/sample-0000/final.h5') )) -lt \$(( $size + 65536 )) ]"
 exit $fail

@@ -42,7 +42,7 @@ TEST(CheckpointFile, CheckpointsOfEarlierFormatsReadBackWhole) {
     EXPECT_EQ(c.snapshot.steps, fx.steps);
     EXPECT_EQ(c.snapshot.grains.size(), 128u);
     EXPECT_EQ(c.rows_checksum, c.stored_checksum) << "the grains read back whole";
-    const io::Job job = io::parse_job(c.job_text, fx.file);
+    const io::Job job = io::parse_stored_job(c.job_text, fx.file);
     EXPECT_EQ(job.system.n, 128);
     EXPECT_EQ(job.dem.options.law.level(), 1e4);
     EXPECT_GT(c.snapshot.time, 9.9);

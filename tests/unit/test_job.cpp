@@ -143,6 +143,15 @@ TEST(ResolvedJob, AStoredJobWrittenBeforeAKeyExistedTakesTheOlderBehaviour) {
   const io::Job stored = io::parse_stored_job(old, "sample-0000/job.toml");
   EXPECT_EQ(stored.dem_options().force_criterion, engine::dem::ForceCriterion::total);
   EXPECT_NE(io::identity_digest(stored), io::identity_digest(today));
+  // … and it is the same job as today's that asks for the older behaviour: its finished samples
+  // (result.json's identity, from before the key) and checkpoints are that job's.
+  const io::Job asks_total = io::parse_job(file + "force_criterion = \"total\"\n", "total.toml");
+  EXPECT_EQ(io::identity_digest(stored), io::identity_digest(asks_total));
+  std::string older_identity = today.restart_identity();  // what an older phistar digested
+  older_identity.erase(older_identity.find("force_criterion = "),
+                       older_identity.find('\n', older_identity.find("force_criterion = ")) + 1 -
+                           older_identity.find("force_criterion = "));
+  EXPECT_EQ(asks_total.restart_identity(), older_identity);
   // A stored job that has the key keeps its value.
   EXPECT_EQ(io::parse_stored_job(today.to_toml(), "job.toml").dem_options().force_criterion,
             engine::dem::ForceCriterion::elastic);
