@@ -6,7 +6,8 @@
 
 Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result.json). Writes
 REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M),
-REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
+REPORT/table2.md and table3.md (the paper's Tables 2–3 beside ours, jobs/paper_tables.py), REPORT/summary.md
+(how many cells agree), REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
 the monodisperse values shifted by +0.09, O'Hern's relation (shifted likewise) in green.
 Fits per p, over the fast-assembly series (the paper's long-agitation A01 B11 C11 B21 D21 are tabled only):
 ⟨Φ*⟩(N) = Φ∞ − δ0·N^−α (α free with ≥ 4 sizes when the data determine it — α in (0.05, 3), error below
@@ -27,6 +28,9 @@ matplotlib.use("Agg")  # headless
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.optimize import curve_fit  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_tables  # noqa: E402
 
 # docs/protocol.md §7, Table 1: code → (p, N, M, ⟨Φ*⟩, ΔΦ*)
 PAPER = {
@@ -60,9 +64,16 @@ def load_series(outdir):
     species = first["system"]["species"]
     p = species[-1]["volume_fraction"] if len(species) > 1 else 0.0
     phi = np.array([float(r["phi_star"]) for r in rows])
+    # Every per-sample statistic series.csv holds (z_ij, z_star, rattler_fraction, F_ij, …), for Tables 2–3.
+    columns = {}
+    for name in rows[0]:
+        try:
+            columns[name] = np.array([float(r[name]) for r in rows])
+        except (TypeError, ValueError):
+            pass
     # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
-            "equilibrated": all(r["equilibrated"] == "true" for r in rows)}
+            "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns}
 
 
 def fit_phi(n, mean, sem, free_alpha=True):
@@ -125,17 +136,22 @@ def main(argv=None):
             return 2
     os.makedirs(args.output, exist_ok=True)
 
-    lines = ["| series | p | N | M | ⟨Φ*⟩ | std | paper ⟨Φ*⟩ ± ΔΦ* | (ours − paper)/(ΔΦ*/√M) | all equilibrated |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    counter = paper_tables.Counter()
+    lines = ["| series | p | N | M | ⟨Φ*⟩ | std | paper ⟨Φ*⟩ ± ΔΦ* | (ours − paper)/(ΔΦ*/√M) | (ours − paper)/σc "
+             "| all equilibrated |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for s in sorted(series, key=lambda s: (s["p"], s["n"], s["job"])):
         m, mean = len(s["phi"]), float(np.mean(s["phi"]))
         std = float(np.std(s["phi"], ddof=1)) if m > 1 else 0.0
         ref = PAPER.get(s["job"])
         cmp = ""
         if ref:
-            cmp = f"{ref[3]} ± {ref[4]} | {(mean - ref[3]) / (ref[4] / math.sqrt(m)):+.1f}"
+            _, _, sc = paper_tables.combined(s["phi"], m, ref[4], ref[2])
+            d = (mean - ref[3]) / sc
+            counter.add("Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors)", abs(d) <= 2, abs(d) <= 3)
+            cmp = f"{ref[3]} ± {ref[4]} | {(mean - ref[3]) / (ref[4] / math.sqrt(m)):+.1f} | {d:+.1f}"
         else:
-            cmp = "— | —"
+            cmp = "— | — | —"
         lines.append(f"| {s['job']} | {s['p']} | {s['n']} | {m} | {mean:.5f} | {std:.5f} | {cmp} | {s['equilibrated']} |")
 
     fast = [s for s in series if s["job"] not in LONG_AGITATION]
@@ -157,6 +173,7 @@ def main(argv=None):
         json.dump(fits, f, indent=2, default=float)
     with open(os.path.join(args.output, "table1.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+        f.write("\nσc = √(s_ours²/M_ours + ΔΦ*²/M_paper), the combined standard error of the two means.\n")
         if left_out:
             f.write(f"\nLong-agitation series, not in the fits nor in Figure 3: {', '.join(left_out)}\n")
         for p, fit in fits.items():
@@ -195,7 +212,9 @@ def main(argv=None):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(args.output, "figure3.png"))
-    print(f"wrote {args.output}/table1.md, fss.json, figure3.png")
+    paper_tables.write(series, {code: ref[2] for code, ref in PAPER.items()}, args.output, counter)
+    paper_tables.write_summary(args.output, counter)
+    print(f"wrote {args.output}/table1.md, table2.md, table3.md, summary.md, fss.json, figure3.png")
     return 0
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "jobs"))
 import fss  # noqa: E402
+import paper_tables  # noqa: E402
 
 failures = 0
 
@@ -43,10 +44,17 @@ with tempfile.TemporaryDirectory() as tmp:
                             ("D21", 0.7, 704, [0.7185, 0.719])]:  # long agitation: tabled, not fitted
         d = os.path.join(tmp, job)
         os.makedirs(os.path.join(d, "sample-0000"))
+        # D20 also carries the network statistics, each sample at the paper's Tables 2–3 value ± a little
+        # (z11 at +10 σ_paper instead: one cell that must be counted as off).
+        t2, t3 = paper_tables.TABLE2["D20"], paper_tables.TABLE3["D20"]
+        stats = {"z_11": t2[0][0] + 10 * t2[0][1], "z_12": t2[1][0], "z_21": t2[2][0], "z_22": t2[3][0],
+                 "z_star": t2[4], "rattler_fraction": t2[5] / 100, "F_11": t3[0], "F_12": t3[1], "F_22": t3[2],
+                 "F_rms_over_mean_11": t3[3], "F_rms_over_mean_12": t3[4], "F_rms_over_mean_22": t3[5]}
+        names = list(stats) if job == "D20" else []
         with open(os.path.join(d, "series.csv"), "w") as f:
-            f.write("sample,equilibrated,phi_star\n")
+            f.write(",".join(["sample", "equilibrated", "phi_star"] + names) + "\n")
             for k, v in enumerate(phis):
-                f.write(f"{k},true,{v}\n")
+                f.write(",".join([str(k), "true", str(v)] + [str(stats[c] * (1 + 1e-4 * (-1) ** k)) for c in names]) + "\n")
             f.write(f"mean,,{np.mean(phis)}\nstd,,{np.std(phis, ddof=1)}\n")
         species = [{"diameter": 1.0, "count": N, "volume_fraction": 1.0 - p}]
         if p > 0:
@@ -62,6 +70,16 @@ with tempfile.TemporaryDirectory() as tmp:
     check("a fit for p = 0.7 (3 sizes, α fixed)", "0.7" in fits and fits["0.7"]["phi_fit"].get("alpha_fixed") is True)
     check("the long-agitation D21 is tabled but not fitted", "| D21 |" in table and fits["0.7"]["sizes"] == [352, 704, 1372]
           and "not in the fits" in table)
+    table2 = open(os.path.join(report, "table2.md")).read()
+    check("Table 2 holds D20 beside the paper, z11 at +10 paper σ shown far off", "| D20 | 2 |" in table2
+          and "(2.62 ± 0.07)" in table2 and "[+44.7]" in table2)  # 0.7 / (0.07 / √20)
+    table3 = open(os.path.join(report, "table3.md")).read()
+    check("Table 3 holds D20's forces at the paper's values", "| D20 |" in table3 and "5.08 (5.08) [+0.0 %]" in table3)
+    summary = open(os.path.join(report, "summary.md")).read()
+    check("summary: 3 of D20's 4 z_ij within 2 combined errors, z*, x0 and every force within target",
+          "| Table 2, z_ij (within 2 / 3 combined errors) | 4 | 3 | 3 |" in summary
+          and "| Table 2, z* (within 0.05) | 1 | 1 | 1 |" in summary and "| Table 3, F_ij (within 5 %) | 3 | 3 | 3 |" in summary)
+    check("summary counts Table 1's cells", "| Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors) | 5 |" in summary)
     png = os.path.join(report, "figure3.png")
     with open(png, "rb") as f:
         head = f.read(24)
