@@ -130,6 +130,7 @@ void create_trajectory(const std::string& path, const FileSlice& slice,
     throw;
   }
   std::int32_t renamed = 1;
+  if (slice.first) release_file_space(tmp);
   if (slice.first && std::rename(tmp.c_str(), path.c_str()) != 0) renamed = 0;
   slice.comm->broadcast(std::span<std::int32_t>(&renamed, 1));
   if (!renamed) throw std::runtime_error(path + ": cannot rename the new trajectory into place");
