@@ -28,7 +28,8 @@ MemoryNeed memory_need(const io::Job& job, int ranks) {
   MemoryNeed m;
   m.seeding = static_cast<std::uint64_t>(kBase + kSeedingPerGrain * n);
   // Rank 0 holds the whole seeded state while it scatters it (~70 B a grain), then its share.
-  m.dem = static_cast<std::uint64_t>(kBase + 70.0 * n + kDemPerGrain * n / ranks);
+  m.share = static_cast<std::uint64_t>(kBase + kDemPerGrain * n / ranks);
+  m.dem = m.share + static_cast<std::uint64_t>(70.0 * n);
   return m;
 }
 
@@ -59,9 +60,7 @@ void check_run_memory(const std::vector<io::Job>& jobs, int ranks_per_sample,
   std::size_t worst = 0;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     const MemoryNeed m = memory_need(jobs[j], ranks_per_sample);
-    const double n = static_cast<double>(jobs[j].system.composition.total());
-    const double need =
-        group_root ? static_cast<double>(m.peak()) : kBase + kDemPerGrain * n / ranks_per_sample;
+    const auto need = static_cast<double>(group_root ? m.peak() : m.share);
     if (need > mine) mine = need, worst = j;
   }
   const decomposition::Communicator node = world.node();
@@ -79,15 +78,13 @@ void check_run_memory(const std::vector<io::Job>& jobs, int ranks_per_sample,
     const io::Job& job = jobs[static_cast<std::size_t>(all[r + 5])];
     const auto ranks = static_cast<int>(all[r + 3]), seeding = static_cast<int>(all[r + 4]);
     const MemoryNeed m = memory_need(job, ranks_per_sample);
-    const double share = kBase + kDemPerGrain *
-                                     static_cast<double>(job.system.composition.total()) /
-                                     ranks_per_sample;
     throw std::runtime_error(
         job.file + ": " + std::to_string(job.system.composition.total()) + " grains need about " +
         gigabytes(all[r + 1]) + " of memory on the node of rank " + std::to_string(r / 6) + " (" +
         std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "") + ", " + std::to_string(seeding) +
         " of them seeding: " + gigabytes(static_cast<double>(m.peak())) + " on a seeding rank" +
-        (ranks > seeding ? ", " + gigabytes(share) + " on each other rank" : std::string()) +
+        (ranks > seeding ? ", " + gigabytes(static_cast<double>(m.share)) + " on each other rank"
+                         : std::string()) +
         "); it has " + gigabytes(all[r + 2]) + " available");
   }
 }

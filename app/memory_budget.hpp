@@ -15,6 +15,7 @@ namespace phistar::app {
 struct MemoryNeed {
   std::uint64_t seeding = 0;  ///< the serial seeding stage, on rank 0
   std::uint64_t dem = 0;      ///< the DEM stage, on the busiest rank (rank 0 while it scatters)
+  std::uint64_t share = 0;    ///< the DEM stage on each of the group's other ranks
   std::uint64_t peak() const { return seeding > dem ? seeding : dem; }
 };
 

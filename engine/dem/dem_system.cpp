@@ -311,9 +311,11 @@ EquilibriumCheck DemSystem::check() {
       ++rattlers;
       continue;
     }
-    const double f = std::sqrt(p_.force[i][0] * p_.force[i][0] + p_.force[i][1] * p_.force[i][1] +
-                               p_.force[i][2] * p_.force[i][2]);
-    max_force = std::max(max_force, f / (mean_diameter_ * mean_diameter_));
+    if (options_.force_criterion == ForceCriterion::total) {
+      const double f = std::sqrt(p_.force[i][0] * p_.force[i][0] + p_.force[i][1] * p_.force[i][1] +
+                                 p_.force[i][2] * p_.force[i][2]);
+      max_force = std::max(max_force, f / (mean_diameter_ * mean_diameter_));
+    }
     for (std::size_t k = net.begin(i); k < net.end(i); ++k) contacts += !rattler[net.partner[k]];
   }
   if (options_.force_criterion == ForceCriterion::elastic)
