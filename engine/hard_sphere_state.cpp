@@ -12,8 +12,9 @@ double HardSphereState::packing_fraction() const {
   return v * std::numbers::pi / 6.0 / (box * box * box);
 }
 
-std::vector<double> HardSphereState::masses() const {
+std::vector<double> HardSphereState::masses(MassLaw law) const {
   if (diameter.empty()) return {};  // a rank that starts with no grains
+  if (law == MassLaw::equal) return std::vector<double>(diameter.size(), 1.0);
   const double dmin = *std::min_element(diameter.begin(), diameter.end());
   std::vector<double> m(diameter.size());
   for (std::size_t i = 0; i < m.size(); ++i) {

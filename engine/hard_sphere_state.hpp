@@ -17,6 +17,10 @@ using Vec3 = std::array<double, 3>;
 static_assert(sizeof(Vec3) == 3 * sizeof(double),
               "Vec3 arrays must be contiguous triples of doubles");
 
+/// The masses of the event-driven stage: ∝ d³ (one material, the DEM's law) or all equal, as in
+/// many Lubachevsky–Stillinger codes (docs/protocol.md §2). The DEM stage always uses ∝ d³.
+enum class MassLaw { volume, equal };
+
 struct HardSphereState {
   double box = 0.0;  ///< edge L of the cubic periodic cell
   std::vector<Vec3> position;
@@ -27,8 +31,9 @@ struct HardSphereState {
 
   std::size_t size() const { return position.size(); }
   double packing_fraction() const;
-  /// Mass of grain i: (d_i / d_min)³, d_min the smallest diameter present.
-  std::vector<double> masses() const;
+  /// Mass of grain i: (d_i / d_min)³, d_min the smallest diameter present; 1 for every grain
+  /// under MassLaw::equal.
+  std::vector<double> masses(MassLaw law = MassLaw::volume) const;
   /// Multiplies every length (box, positions, diameters) by f.
   void scale_lengths(double f);
 };

@@ -345,6 +345,7 @@ engine::SeedSpec Job::seed_spec(std::uint64_t sample) const {
   s.edmd.dilute_skin = agitation.dilute_skin;
   s.edmd.temperature_tolerance = agitation.temperature_tolerance;
   s.edmd.max_reduced_pressure = agitation.max_reduced_pressure;
+  s.edmd.masses = agitation.masses;
   return s;
 }
 

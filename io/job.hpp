@@ -49,6 +49,7 @@ struct AgitationSection {
   double dilute_skin = engine::EdmdOptions{}.dilute_skin;
   double temperature_tolerance = engine::EdmdOptions{}.temperature_tolerance;
   double max_reduced_pressure = engine::EdmdOptions{}.max_reduced_pressure;
+  engine::MassLaw masses = engine::EdmdOptions{}.masses;
 };
 
 /// [dem]: the compaction stage; its stiffness is the contact law's level κ (docs/protocol.md §3).

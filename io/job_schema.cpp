@@ -315,6 +315,15 @@ TableSpec agitation_table() {
           "max_reduced_pressure",
           +[](Job& j) -> double& { return j.agitation.max_reduced_pressure; }, closed(10, 1e12), "",
           "Z = PV/NkT at which a growth counts as jammed"),
+      [] {
+        KeySpec k = choice<engine::MassLaw>(
+            "masses", {{"volume", engine::MassLaw::volume}, {"equal", engine::MassLaw::equal}},
+            +[](Job& j) -> engine::MassLaw& { return j.agitation.masses; },
+            "the grains' masses in this stage: ∝ d³ as in the DEM stage, or all equal (common in "
+            "LS codes: the large grains move as fast as the small ones)");
+        k.legacy = "volume";
+        return k;
+      }(),
   };
   t.rules = agitation_rules;
   return t;

@@ -45,7 +45,7 @@ EventDrivenMd::EventDrivenMd(const HardSphereState& s, EdmdOptions options)
   if (!(options_.skin > 0.0)) throw std::invalid_argument("skin must be positive");
   p_.resize(n_);
   base_ = s.diameter;
-  mass_ = s.masses();
+  mass_ = s.masses(options_.masses);
   inv_mass_.resize(n_);
   species_ = s.species;
   id_ = s.id;

@@ -45,6 +45,7 @@ struct EdmdOptions {
   /// beyond the jamming density reachable at this rate, and grow_to throws JammedError instead of
   /// grinding forever.
   double max_reduced_pressure = 1e4;
+  MassLaw masses = MassLaw::volume;
 };
 
 /// Thrown by grow_to when the packing jams before the target Φ (see

@@ -146,8 +146,8 @@ HardSphereState place_fcc(const Composition& c, double phi) {
   return s;
 }
 
-void assign_velocities(HardSphereState& s, Rng& rng) {
-  const auto m = s.masses();
+void assign_velocities(HardSphereState& s, Rng& rng, MassLaw law) {
+  const auto m = s.masses(law);
   Vec3 p{0, 0, 0};
   double mtot = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -38,7 +38,8 @@ HardSphereState place_random(
 /// FCC lattice of one species with N = 4n³ sites at packing fraction phi ≤ π/(3√2).
 HardSphereState place_fcc(const Composition& c, double phi);
 
-/// Maxwell–Boltzmann velocities (masses ∝ d³), total momentum zero, kT = Σ m v² / (3N) = 1 exactly.
-void assign_velocities(HardSphereState& s, Rng& rng);
+/// Maxwell–Boltzmann velocities for the masses of `law`, total momentum zero, kT = Σ m v² / (3N) =
+/// 1 exactly.
+void assign_velocities(HardSphereState& s, Rng& rng, MassLaw law = MassLaw::volume);
 
 }  // namespace phistar::engine

@@ -72,7 +72,7 @@ HardSphereState place(const SeedSpec& spec) {
                           ? place_fcc(spec.composition, spec.phi0)
                           : place_random(spec.composition, spec.phi0, rng, spec.max_failures,
                                          progress, spec.progress_seconds);
-  assign_velocities(s, rng);
+  assign_velocities(s, rng, spec.edmd.masses);
   return s;
 }
 
@@ -122,7 +122,7 @@ SeedReport run_seeding(const SeedSpec& spec) {
   double dmin = best.state.diameter[0];
   for (double d : best.state.diameter) dmin = std::min(dmin, d);
   best.state.scale_lengths(1.0 / dmin);
-  const auto m = best.state.masses();
+  const auto m = best.state.masses(spec.edmd.masses);
   double twice_ke = 0.0;
   for (std::size_t i = 0; i < best.state.size(); ++i)
     for (double v : best.state.velocity[i]) twice_ke += m[i] * v * v;

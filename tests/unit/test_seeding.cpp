@@ -87,3 +87,33 @@ TEST(Seeding, MixingAtFixedPhi) {
   EXPECT_NEAR(r.packing_fraction, 0.45, 1e-14);
   EXPECT_NEAR(r.collisions_per_particle, 20.0, 0.01);
 }
+
+// Equipartition: after a mixing run each species' mean kinetic energy per grain is kT (3/2 each),
+// so the large grains' ⟨v²⟩ is the small ones' over the mass ratio, 27 for D = 3d with masses ∝ d³
+// and 1 with equal masses. The two laws draw the same random numbers, so only the masses differ.
+TEST(Seeding, EquipartitionUnderEitherMassLaw) {
+  for (MassLaw law : {MassLaw::volume, MassLaw::equal}) {
+    SeedSpec spec;
+    spec.composition = binary_composition(2000, 3.0, 0.5);
+    spec.phi0 = 0.3;
+    spec.mode = AgitationMode::mix;
+    spec.collisions_per_grain = 200;
+    spec.edmd.masses = law;
+    const SeedReport r = run_seeding(spec);
+    double v2[2] = {0, 0}, n[2] = {0, 0};
+    for (std::size_t i = 0; i < r.state.size(); ++i) {
+      const auto s = static_cast<std::size_t>(r.state.species[i]);
+      for (double v : r.state.velocity[i]) v2[s] += v * v;
+      n[s] += 1;
+    }
+    const double ratio = (v2[0] / n[0]) / (v2[1] / n[1]);
+    const double expected = law == MassLaw::volume ? 27.0 : 1.0;
+    // 3·N2 ≈ 220 velocity components for the large grains: ⟨v²⟩ to about √(2/220) ≈ 10 %.
+    EXPECT_NEAR(ratio / expected, 1.0, 0.3) << "law " << static_cast<int>(law);
+    const auto m = r.state.masses(law);
+    double twice_ke = 0.0;
+    for (std::size_t i = 0; i < r.state.size(); ++i)
+      for (double v : r.state.velocity[i]) twice_ke += m[i] * v * v;
+    EXPECT_NEAR(twice_ke / (3.0 * r.state.size()), 1.0, 1e-12);
+  }
+}
