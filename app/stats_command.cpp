@@ -26,14 +26,16 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   std::array<double, 3> edges{0, 0, 0};
   std::array<double, 3> rate{0, 0, 0};
   double level = 0.0;
+  bool seed = false;
   if (root) {
     try {
       f = io::read_state_file(state_path);
-      if (f.contact_pairs.empty() && f.observables.count("equilibrated") == 0)
-        throw std::runtime_error(
-            state_path + ": not a DEM final state (no /observables/equilibrated): a seed file?");
-      job_text = f.job_text;
-      options = io::parse_stored_job(job_text, state_path + ":/parameters/job").dem_options();
+      // A seed file (a hard-sphere state) has no contacts: its order parameters still mean
+      // something (crystallisation along an LS growth, docs/protocol.md §4).
+      seed = f.observables.count("equilibrated") == 0;
+      job_text = seed ? std::string() : f.job_text;
+      if (!seed)
+        options = io::parse_stored_job(job_text, state_path + ":/parameters/job").dem_options();
       edges = f.edges;
       for (int a = 0; a < 3; ++a)
         if (auto it = f.observables.find("strain_rate_" + std::to_string(a + 1));
@@ -50,7 +52,9 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   comm.broadcast(job_text);
   comm.broadcast(edges);
   comm.broadcast(rate);
-  if (!root)
+  // A hard-sphere state has no contacts: the engine's default law serves (its job, e.g. that of
+  // `phistar seed`, need not have a [dem] table).
+  if (!root && !job_text.empty())
     options = io::parse_stored_job(job_text, state_path + ":/parameters/job").dem_options();
   options.initial_velocity_scale = 1.0;  // the stored velocities as they are
   // The forces at the stiffness the state was left at (a stiffness continuation cut short by the
@@ -69,10 +73,16 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   if (!root) return 0;
   std::printf("phistar stats: %s (%zu grains, Phi = %.6f, %d rank%s)\n", state_path.c_str(),
               dem.grains(), dem.packing_fraction(), comm.size(), comm.size() > 1 ? "s" : "");
+  if (seed)
+    std::printf(
+        "  a hard-sphere state (no /observables/equilibrated): no contacts, so only the order "
+        "parameters and g(r) below mean something\n");
   print_statistics(st);
   if (!json_path.empty()) {
-    const nlohmann::ordered_json j = {
-        {"file", state_path}, {"phi", dem.packing_fraction()}, {"statistics", statistics_json(st)}};
+    const nlohmann::ordered_json j = {{"file", state_path},
+                                      {"phi", dem.packing_fraction()},
+                                      {"hard_sphere_state", seed},
+                                      {"statistics", statistics_json(st)}};
     try {
       io::write_text_atomically(json_path, j.dump(2) + "\n");
     } catch (const std::exception& e) {

@@ -59,8 +59,27 @@ check "stats of a continuation's final state: the run's forces (final κ, not th
   "[ $rc -eq 0 ] && [ \"\$(field '$work/cont-stats.json' \"'%.6g' % d['statistics']['F']['11']\")\" = \"\$(field '$work/cont/sample-0000/result.json' \"'%.6g' % d['statistics']['F']['11']\")\" ]"
 "$phistar" stats "$src/jobs/demo.toml" 2> "$work/err5.txt"; rc=$?
 check "stats of a non-HDF5 file exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'cannot open as an HDF5 file' '$work/err5.txt'"
-"$phistar" stats "$work/demo.h5" 2> "$work/err6.txt"; rc=$?
-check "stats of a seed file exits 2 and says so" "[ $rc -eq 2 ] && grep -q 'not a DEM final state' '$work/err6.txt'"
+"$phistar" stats "$work/demo.h5" > "$work/err6.txt" 2>&1; rc=$?
+check "stats of a seed file says it is a hard-sphere state, with no contacts" \
+  "[ $rc -eq 0 ] && grep -q 'a hard-sphere state' '$work/err6.txt' && grep -q 'Nc = 0 force-carrying' '$work/err6.txt'"
+# Order parameters of a seed: an FCC lattice barely mixed (0.01 collisions per grain) keeps its 12
+# bonds per grain (at Φ = 0.6 its neighbours sit at 1.07 d, inside the bonds' 1.2 d), Steinhardt's Q6
+# of the lattice, 0.5745 (less a little for the thermal motion), and every grain crystal-like.
+cat > "$work/fcc.toml" <<'TOML'
+[job]
+name = "fcc"
+[system]
+n = 500
+[placement]
+kind = "fcc"
+phi = 0.6
+[agitation]
+mode = "mix"
+collisions_per_grain = 0.01
+TOML
+"$phistar" seed "$work/fcc.toml" -o "$work/fcc.h5" > /dev/null && "$phistar" stats "$work/fcc.h5" -o "$work/fcc.json" > /dev/null; rc=$?
+check "stats of an FCC seed: its 12 bonds per grain, Q6 of the lattice, every grain crystal-like" \
+  "[ $rc -eq 0 ] && [ \"\$(field '$work/fcc.json' \"'%d %s %.3f %s' % (d['statistics']['bonds'], abs(d['statistics']['q6'] - 0.5745) < 0.02, d['statistics']['crystal_like_fraction'], d['hard_sphere_state'])\")\" = '3000 True 1.000 True' ]"
 "$phistar" run "$work/tiny.toml" -o "$work/demo.h5/run" 2> "$work/err3.txt"; rc=$?  # a file in the way
 check "run with an unwritable output exits 2" "[ $rc -eq 2 ]"
 sed '/^\[dem\]/,$d' "$work/tiny.toml" > "$work/nodem.toml"
