@@ -2,6 +2,7 @@
 #include "statistics_report.hpp"
 
 #include <cstdio>
+#include <numeric>
 #include <vector>
 
 namespace phistar::app {
@@ -18,8 +19,11 @@ nlohmann::ordered_json matrix(const Eigen::Matrix3d& m) {
 
 nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st) {
   const int S = st.species;
-  nlohmann::ordered_json z, zr, x0, F, F2, Frms, family, sensitivity;
+  nlohmann::ordered_json z, zr, x0, x0_load, F, F2, Frms, family, sensitivity;
+  std::int64_t load_free = 0;
   for (int i = 0; i < S; ++i) {
+    x0_load[std::to_string(i + 1)] = st.x0_load(i);
+    load_free += st.load_free[i];
     for (int j = 0; j < S; ++j)
       z[pair_label(i, j)] = st.z(i, j), zr[pair_label(i, j)] = st.z_random(i, j);
     x0[std::to_string(i + 1)] = st.x0(i);
@@ -66,7 +70,13 @@ nlohmann::ordered_json statistics_json(const engine::dem::NetworkStatistics& st)
             {"diameter", st.g_largest.diameter},
             {"r_over_D", st.g_largest.r},
             {"g", st.g_largest.g}}},
-          {"force_free_small_fraction", small_grains > 0 ? st.x0(0) : 0.0}};
+          {"force_free_small_fraction", small_grains > 0 ? st.x0(0) : 0.0},
+          {"rattlers_by_load",
+           {{"rule", "every touching pair carries < threshold"},
+            {"threshold", engine::dem::NetworkStatistics::kLoadFree},
+            {"grains", load_free},
+            {"x0", x0_load},
+            {"loaded_4core_rattlers", st.loaded_rattlers}}}};
 }
 
 std::map<std::string, double> statistics_observables(const engine::dem::NetworkStatistics& st) {
@@ -107,7 +117,14 @@ void print_statistics(const engine::dem::NetworkStatistics& st) {
       static_cast<long long>(st.isostatic_excess()), static_cast<long long>(st.rattlers_total()));
   for (int i = 0; i < S; ++i)
     std::printf("%s x0_%d = %.2f %%", i == 0 ? " (" : ",", i + 1, 100.0 * st.x0(i));
-  std::printf(")\n  z_ij       ");
+  std::printf(")\n  by load     %lld grains with every contact below %g P d^2 (",
+              static_cast<long long>(
+                  std::accumulate(st.load_free.begin(), st.load_free.end(), std::int64_t{0})),
+              engine::dem::NetworkStatistics::kLoadFree);
+  for (int i = 0; i < S; ++i)
+    std::printf("%sx0_%d = %.2f %%", i == 0 ? "" : ", ", i + 1, 100.0 * st.x0_load(i));
+  std::printf("); rattlers carrying load: %lld\n  z_ij       ",
+              static_cast<long long>(st.loaded_rattlers));
   for (int i = 0; i < S; ++i)
     for (int j = 0; j < S; ++j) std::printf(" z%d%d = %.3f", i + 1, j + 1, st.z(i, j));
   std::printf("\n  forces     ");

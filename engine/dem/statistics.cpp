@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dem/statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -42,8 +43,8 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
   int local_species = 0;
   for (std::size_t i = 0; i < n; ++i) local_species = std::max(local_species, p.species[i] + 1);
   const int S = st.species = static_cast<int>(domain.max(static_cast<double>(local_species)));
-  st.grains.assign(S, 0), st.rattlers.assign(S, 0), st.contact_ends.assign(S * S, 0),
-      st.family.assign(S * S, 0);
+  st.grains.assign(S, 0), st.rattlers.assign(S, 0), st.load_free.assign(S, 0),
+      st.contact_ends.assign(S * S, 0), st.family.assign(S * S, 0);
   if (sensitivity) sensitivity->assign(n, 0.0);
 
   // Per pair (once, from the owner of its lower-gid grain): force moments per family, stress,
@@ -62,7 +63,7 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
     const int si = p.species[i];
     ++st.grains[si];
     st.rattlers[si] += net.rattler[i];
-    double sum_f = 0.0;
+    double sum_f = 0.0, max_f = 0.0;
     for (std::size_t k = net.begin(i); k < net.end(i); ++k) {
       const std::uint32_t j = net.partner[k];
       const Vec3 l = cell.separation(p.s[i], p.s[j]);
@@ -70,8 +71,9 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
       const Vec3 nrm{l[0] / dist, l[1] / dist, l[2] / dist};
       const bool carries = !net.rattler[i] && !net.rattler[j];
       const bool lower = p.gid[i] < p.gid[j];
-      if (!carries && !lower) continue;
       const double f = pair_force(p, cell, law, static_cast<std::uint32_t>(i), j);
+      max_f = std::max(max_f, f / pressure);
+      if (!carries && !lower) continue;
       if (lower) {
         ++st.touching;
         symmetric_terms(f * dist, nrm, &sums[T]);
@@ -89,13 +91,17 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
         carried.push_back(f);
       }
     }
+    const bool loaded = max_f >= NetworkStatistics::kLoadFree;
+    st.load_free[si] += !loaded;
+    st.loaded_rattlers += net.rattler[i] && loaded;
     const double sens = sum_f / pressure;
     if (sensitivity) (*sensitivity)[i] = sens;
     sums[V + si] += to_fixed(sens);
   }
   domain.sum(sums);
-  for (auto* v : {&st.grains, &st.rattlers, &st.contact_ends, &st.family})
+  for (auto* v : {&st.grains, &st.rattlers, &st.load_free, &st.contact_ends, &st.family})
     for (auto& x : *v) x = domain.sum(x);
+  st.loaded_rattlers = domain.sum(st.loaded_rattlers);
   st.contacts = domain.sum(st.contacts);
   st.touching = domain.sum(st.touching);
 

@@ -29,6 +29,12 @@ struct NetworkStatistics {
   int species = 0;                     ///< S
   std::vector<std::int64_t> grains;    ///< N_i
   std::vector<std::int64_t> rattlers;  ///< rattlers of species i
+  /// A second rattler rule, by load rather than by count: grains of species i whose every touching
+  /// pair carries less than kLoadFree (in P d_min², 10× the default force tolerance; the mean
+  /// force is ≈ 1), after the static equilibrium. Reported beside the 4-core rule.
+  static constexpr double kLoadFree = 1e-3;
+  std::vector<std::int64_t> load_free;
+  std::int64_t loaded_rattlers = 0;  ///< 4-core rattlers with a touching pair at ≥ kLoadFree
   std::vector<std::int64_t>
       contact_ends;  ///< [i·S + j]: force-carrying contacts of species-i grains with species j
   std::vector<std::int64_t>
@@ -62,6 +68,8 @@ struct NetworkStatistics {
   }
   /// Rattler fraction of species i (x0 for the small grains).
   double x0(int i) const { return static_cast<double>(rattlers[i]) / grains[i]; }
+  /// The same by the load rule.
+  double x0_load(int i) const { return static_cast<double>(load_free[i]) / grains[i]; }
   /// z* = 2 N_c / N', the mean coordination of the force-carrying grains.
   double z_star() const;
   /// N_c − 3 (N' − 1): contacts beyond the isostatic count of a periodic frictionless network.

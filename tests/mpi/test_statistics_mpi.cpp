@@ -97,6 +97,8 @@ TEST(StatisticsMpi, SameBitsOnOneAndTwoRanks) {
     const NetworkStatistics st = one(std::make_shared<decomposition::RankGrid>(dims), world);
     EXPECT_EQ(st.grains, ref.grains);
     EXPECT_EQ(st.rattlers, ref.rattlers);
+    EXPECT_EQ(st.load_free, ref.load_free);
+    EXPECT_EQ(st.loaded_rattlers, ref.loaded_rattlers);
     EXPECT_EQ(st.contact_ends, ref.contact_ends);
     EXPECT_EQ(st.family, ref.family);
     EXPECT_EQ(st.contacts, ref.contacts);

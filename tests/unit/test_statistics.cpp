@@ -34,6 +34,8 @@ TEST(Statistics, FccCrystalUnderPressure) {
   ASSERT_EQ(st.species, 1);
   EXPECT_EQ(st.grains[0], 108);
   EXPECT_EQ(st.rattlers[0], 0);
+  EXPECT_EQ(st.load_free[0], 0);
+  EXPECT_EQ(st.loaded_rattlers, 0);
   EXPECT_EQ(st.contacts, 6 * 108);
   EXPECT_EQ(st.touching, 6 * 108);
   EXPECT_DOUBLE_EQ(st.z(0, 0), 12.0);
@@ -148,4 +150,29 @@ TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
   }
   EXPECT_GT(total, first_round) << "no cascade: the test configuration is too easy";
   EXPECT_LT(total, n) << "no 4-core left";
+}
+
+TEST(Statistics, RattlersByLoad) {
+  // The diluted FCC of the test above, every contact overlapping by 1e-3 d: each carries k_n h = 10
+  // P d² at κ = 1e4, far above the load rule's 1e-3. So by load the force-free grains are exactly
+  // those touching nothing, and the 4-core rattlers that carry load are those touching something.
+  PeriodicCell cell;
+  DemParticles p = particles_from(phistar::testing::diluted_fcc(), cell);
+  for (double& L : cell.length) L *= 0.999;
+  NeighbourList list(0.2);
+  list.build(p, cell);
+  SerialDomain domain;
+  const ContactNetwork net = find_contact_network(p, cell, list, domain);
+  const NetworkStatistics st = network_statistics(p, cell, list, ContactLaw{}, 1.0, domain);
+  std::int64_t isolated = 0, touching_rattlers = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const bool touches = net.end(i) > net.begin(i);
+    isolated += !touches;
+    touching_rattlers += net.rattler[i] && touches;
+  }
+  ASSERT_GT(isolated, 0) << "the configuration should hold grains touching nothing";
+  ASSERT_GT(touching_rattlers, 0);
+  EXPECT_EQ(st.load_free[0], isolated);
+  EXPECT_EQ(st.loaded_rattlers, touching_rattlers);
+  EXPECT_DOUBLE_EQ(st.x0_load(0), static_cast<double>(isolated) / st.grains[0]);
 }
