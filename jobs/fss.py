@@ -71,6 +71,16 @@ def load_series(outdir):
             columns[name] = np.array([float(r[name]) for r in rows])
         except (TypeError, ValueError):
             pass
+    # The load rule's x0 (result.json only; absent from files written before 2026-12-20).
+    loads = []
+    for path in results:
+        with open(path) as f:
+            by_load = json.load(f).get("statistics", {}).get("rattlers_by_load")
+        if by_load is None:
+            break
+        loads.append(by_load["x0"]["1"])
+    if len(loads) == len(results):
+        columns["x0_1_by_load"] = np.array(loads)
     # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
             "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns}

@@ -61,8 +61,8 @@ class Counter:
 
 def write(series, paper_m, output, counter):
     """Writes table2.md and table3.md for the series (fss.load_series dicts with their per-sample columns)."""
-    t2 = ["| series | M | " + " | ".join(f"z{ij} (paper) [Δ/σc]" for ij in PAIRS) + " | z* (paper) | x0 % (paper) |",
-          "|---|---|" + "---|" * 6]
+    t2 = ["| series | M | " + " | ".join(f"z{ij} (paper) [Δ/σc]" for ij in PAIRS)
+          + " | z* (paper) | x0 % (paper) | x0 % by load |", "|---|---|" + "---|" * 7]
     t3 = ["| series | " + " | ".join(f"F{ij} (paper)" for ij in ("11", "12", "22")) + " | "
           + " | ".join(f"rms/mean {ij} (paper)" for ij in ("11", "12", "22")) + " |", "|---|" + "---|" * 6]
     for s in sorted(series, key=lambda s: (s["p"], s["n"], s["job"])):
@@ -76,11 +76,15 @@ def write(series, paper_m, output, counter):
                 counter.add("Table 2, z_ij (within 2 / 3 combined errors)", abs(d) <= 2, abs(d) <= 3)
                 cells.append(f"{mean:.3g} ± {std:.2g} ({ref[k][0]} ± {ref[k][1]}) [{d:+.1f}]")
             zs = float(np.mean(cols["z_star"]))
-            x0 = 100 * float(np.mean(cols["rattler_fraction"]))
+            # The paper's x0: the fraction of the small grains that carry no force (its large ones all do).
+            x0 = 100 * float(np.mean(cols["x0_1"]))
             counter.add(f"Table 2, z* (within {TARGETS['z_star']})", abs(zs - ref[4]) <= TARGETS["z_star"])
             counter.add(f"Table 2, x0 (within {TARGETS['x0_points']} points)", abs(x0 - ref[5]) <= TARGETS["x0_points"])
             cells.append(f"{zs:.3f} ({ref[4]}) [{zs - ref[4]:+.3f}]")
             cells.append(f"{x0:.1f} ({ref[5]}) [{x0 - ref[5]:+.1f}]")
+            # The rattler fraction by the load rule (docs/protocol.md §4), not counted in the summary.
+            loads = cols.get("x0_1_by_load")
+            cells.append("—" if loads is None else f"{100 * float(np.mean(loads)):.1f}")
             t2.append(f"| {s['job']} | {m} | " + " | ".join(cells) + " |")
         if s["job"] in TABLE3 and "F_11" in cols:
             ref = TABLE3[s["job"]]
@@ -99,7 +103,9 @@ def write(series, paper_m, output, counter):
             t3.append(f"| {s['job']} | " + " | ".join(cells) + " |")
     with open(f"{output}/table2.md", "w") as f:
         f.write("\n".join(t2) + "\n\n[Δ/σc]: (ours − paper) / √(s_ours²/M_ours + s_paper²/M_paper) for the z_ij; "
-                "the difference itself for z* and x0.\n")
+                "the difference itself for z* and x0. x0 is the fraction of the small grains that are "
+                "rattlers by the 4-core rule; x0 by load, by the rule of grains whose every contact carries "
+                "< 1e-3 P d² (docs/protocol.md §4).\n")
     with open(f"{output}/table3.md", "w") as f:
         f.write("\n".join(t3) + "\n\nIn brackets: ours / paper − 1. The paper's widths are compared with rms/mean "
                 "(docs/protocol.md §4).\n")

@@ -48,7 +48,7 @@ with tempfile.TemporaryDirectory() as tmp:
         # (z11 at +10 σ_paper instead: one cell that must be counted as off).
         t2, t3 = paper_tables.TABLE2["D20"], paper_tables.TABLE3["D20"]
         stats = {"z_11": t2[0][0] + 10 * t2[0][1], "z_12": t2[1][0], "z_21": t2[2][0], "z_22": t2[3][0],
-                 "z_star": t2[4], "rattler_fraction": t2[5] / 100, "F_11": t3[0], "F_12": t3[1], "F_22": t3[2],
+                 "z_star": t2[4], "x0_1": t2[5] / 100, "F_11": t3[0], "F_12": t3[1], "F_22": t3[2],
                  "F_rms_over_mean_11": t3[3], "F_rms_over_mean_12": t3[4], "F_rms_over_mean_22": t3[5]}
         names = list(stats) if job == "D20" else []
         with open(os.path.join(d, "series.csv"), "w") as f:
@@ -60,7 +60,10 @@ with tempfile.TemporaryDirectory() as tmp:
         if p > 0:
             species.append({"diameter": 3.0, "count": 1, "volume_fraction": p})
         with open(os.path.join(d, "sample-0000", "result.json"), "w") as f:
-            json.dump({"job": job, "system": {"grains": N, "species": species}}, f)
+            result = {"job": job, "system": {"grains": N, "species": species}}
+            if job == "D20":  # the load rule's x0, read from result.json
+                result["statistics"] = {"rattlers_by_load": {"grains": 90, "x0": {"1": 0.1375, "2": 0.0}}}
+            json.dump(result, f)
         dirs.append(d)
     report = os.path.join(tmp, "report")
     check("fss.py exits 0", fss.main(dirs + ["-o", report]) == 0)
@@ -73,6 +76,8 @@ with tempfile.TemporaryDirectory() as tmp:
     table2 = open(os.path.join(report, "table2.md")).read()
     check("Table 2 holds D20 beside the paper, z11 at +10 paper σ shown far off", "| D20 | 2 |" in table2
           and "(2.62 ± 0.07)" in table2 and "[+44.7]" in table2)  # 0.7 / (0.07 / √20)
+    check("Table 2: the paper's x0 beside ours (the small grains' fraction), and x0 by load",
+          "| 14.7 (14.7) [+0.0] | 13.8 |" in table2)
     table3 = open(os.path.join(report, "table3.md")).read()
     check("Table 3 holds D20's forces at the paper's values", "| D20 |" in table3 and "5.08 (5.08) [+0.0 %]" in table3)
     summary = open(os.path.join(report, "summary.md")).read()
