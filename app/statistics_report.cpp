@@ -135,7 +135,7 @@ void print_statistics(const engine::dem::NetworkStatistics& st) {
   std::printf("  [P d^2]\n  order       Q6 = %.4f over %lld bonds, crystal-like grains %.2f %%",
               st.order.q6, static_cast<long long>(st.order.bonds),
               100.0 * st.order.crystal_fraction());
-  if (S > 1)
+  if (S > 1 && st.z_random(S - 1, S - 1) > 0.0)  // (a hard-sphere state has no contacts)
     std::printf(", z%d%d / random mixing = %.3f", S, S,
                 st.z(S - 1, S - 1) / st.z_random(S - 1, S - 1));
   std::printf("\n");
