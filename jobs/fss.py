@@ -16,6 +16,7 @@ width w(N) = w0·N^−Ω from the standard deviations (≥ 3 sizes). Uses Debian
 """
 import argparse
 import csv
+import datetime
 import glob
 import json
 import math
@@ -82,8 +83,12 @@ def load_series(outdir):
     if len(loads) == len(results):
         columns["x0_1_by_load"] = np.array(loads)
     # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
+    prov = first.get("provenance", {})
+    revision = prov.get("git_revision", "unknown")[:12] + ("+dirty" if prov.get("git_dirty") else "")
+    stages = first.get("stiffness_stages") or [{}]
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
-            "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns}
+            "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns,
+            "revision": revision, "kappa": stages[-1].get("kappa")}
 
 
 def fit_phi(n, mean, sem, free_alpha=True):
@@ -223,7 +228,12 @@ def main(argv=None):
     fig.tight_layout()
     fig.savefig(os.path.join(args.output, "figure3.png"))
     paper_tables.write(series, {code: ref[2] for code, ref in PAPER.items()}, args.output, counter)
-    paper_tables.write_summary(args.output, counter)
+    revisions = sorted({s["revision"] for s in series})
+    kappas = sorted({s["kappa"] for s in series if s["kappa"] is not None})
+    made = (f"Made by jobs/fss.py on {datetime.date.today().isoformat()} from {len(series)} series "
+            f"({sum(len(s['phi']) for s in series)} samples) written by phistar {', '.join(revisions)}"
+            + (f", stiffness κ = {', '.join(f'{k:g}' for k in kappas)}" if kappas else "") + ".")
+    paper_tables.write_summary(args.output, counter, made)
     print(f"wrote {args.output}/table1.md, table2.md, table3.md, summary.md, fss.json, figure3.png")
     return 0
 

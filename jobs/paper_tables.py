@@ -111,8 +111,9 @@ def write(series, paper_m, output, counter):
                 "(docs/protocol.md §4).\n")
 
 
-def write_summary(output, counter):
-    lines = ["| cells | compared | within 2 combined errors (or the target) | within 3 |", "|---|---|---|---|"]
+def write_summary(output, counter, made=""):
+    lines = ([made, ""] if made else []) + [
+        "| cells | compared | within 2 combined errors (or the target) | within 3 |", "|---|---|---|---|"]
     for name, (n, ok2, ok3) in counter.cells.items():
         lines.append(f"| {name} | {n} | {ok2} | {ok3} |")
     with open(f"{output}/summary.md", "w") as f:

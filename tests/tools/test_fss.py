@@ -84,6 +84,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("summary: 3 of D20's 4 z_ij within 2 combined errors, z*, x0 and every force within target",
           "| Table 2, z_ij (within 2 / 3 combined errors) | 4 | 3 | 3 |" in summary
           and "| Table 2, z* (within 0.05) | 1 | 1 | 1 |" in summary and "| Table 3, F_ij (within 5 %) | 3 | 3 | 3 |" in summary)
+    check("summary names what it was made from", summary.startswith("Made by jobs/fss.py on ")
+          and "from 5 series (11 samples) written by phistar unknown." in summary)
     check("summary counts Table 1's cells", "| Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors) | 5 |" in summary)
     png = os.path.join(report, "figure3.png")
     with open(png, "rb") as f:
