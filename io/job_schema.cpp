@@ -342,6 +342,12 @@ void dem_rules(Job& job, const RuleContext& c) {
            "must be 0 (no continuation) or in [10, stiffness = " + fmt(level) + "]");
   if (d.max_time <= o.phi_drift_window)
     c.fail("max_time", "must exceed phi_drift_window = " + fmt(o.phi_drift_window) + " τ");
+  // The DEM's masses are ∝ d³: velocities drawn and collided with equal masses would start it with
+  // a net momentum and the large grains 27× too hot.
+  if (o.initial_velocity_scale > 0.0 && job.agitation.masses == engine::MassLaw::equal)
+    c.fail("initial_velocity_scale",
+           "must be 0 with [agitation] masses = \"equal\": the seed's velocities belong to equal "
+           "masses, the DEM's masses are ∝ d³");
 }
 
 TableSpec dem_table() {

@@ -30,8 +30,8 @@ struct NetworkStatistics {
   std::vector<std::int64_t> grains;    ///< N_i
   std::vector<std::int64_t> rattlers;  ///< rattlers of species i
   /// A second rattler rule, by load rather than by count: grains of species i whose every touching
-  /// pair carries less than kLoadFree (in P d_min², 10× the default force tolerance; the mean
-  /// force is ≈ 1), after the static equilibrium. Reported beside the 4-core rule.
+  /// pair carries less than kLoadFree (in P d_min²: the mean force is ≈ 1, the default force
+  /// tolerance 1e-4 P⟨d⟩²), after the static equilibrium. Reported beside the 4-core rule.
   static constexpr double kLoadFree = 1e-3;
   std::vector<std::int64_t> load_free;
   std::int64_t loaded_rattlers = 0;  ///< 4-core rattlers with a touching pair at ≥ kLoadFree

@@ -34,6 +34,10 @@ check "the second stiffness stage began, and checkpoints were taken on its ramp"
   "grep -A100000 '^  stiffness' '$work/a.log' | grep -q 'checkpoint  at'"
 check "a sample stopped by the time cap keeps its state at the cap as a checkpoint" \
   "grep -q '(the time cap): checkpoint-' '$work/a.log' && ls '$work/a/sample-0000/' | grep -q '^checkpoint-.*\.h5\$'"
+cp1=$(ls "$work/a/sample-0000/"checkpoint-*.h5 | head -1)
+"$phistar" stats "$cp1" > "$work/stats-cp.txt" 2>&1; rc=$?
+check "stats of a checkpoint exits 2 and says run continues it (it is neither a final state nor a seed)" \
+  "[ $rc -eq 2 ] && grep -q 'a checkpoint, not a final state' '$work/stats-cp.txt'"
 "$phistar" run "$work/plain.toml" -o "$work/p" > "$work/p.log" 2>&1
 check "checkpoints do not change the trajectory (plain 1-rank run = checkpointed 2-rank run)" \
   "h5diff --exclude-path /parameters/ranks --exclude-path /parameters/job '$(final a)' '$(final p)' > /dev/null"

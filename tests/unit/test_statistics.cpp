@@ -176,3 +176,29 @@ TEST(Statistics, RattlersByLoad) {
   EXPECT_EQ(st.loaded_rattlers, touching_rattlers);
   EXPECT_DOUBLE_EQ(st.x0_load(0), static_cast<double>(isolated) / st.grains[0]);
 }
+
+TEST(Statistics, LoadRuleThreshold) {
+  // Two grains alone, overlapping by h: at κ = 1e4 the pair carries k_n h = 1e4 h P d². Below the
+  // load rule's 1e-3 both are force-free; above it both carry load, though the 4-core rule calls
+  // them rattlers (one contact each).
+  for (const double h : {5e-8, 2e-7}) {
+    HardSphereState s;
+    s.box = 10.0;
+    s.position = {{2.0, 2.0, 2.0}, {3.0 - h, 2.0, 2.0}};
+    s.velocity = {{0, 0, 0}, {0, 0, 0}};
+    s.diameter = {1.0, 1.0};
+    s.species = {0, 0};
+    s.id = {0, 1};
+    PeriodicCell cell;
+    const DemParticles p = particles_from(s, cell);
+    NeighbourList list(0.2);
+    list.build(p, cell);
+    SerialDomain domain;
+    const NetworkStatistics st = network_statistics(p, cell, list, ContactLaw{}, 1.0, domain);
+    ASSERT_EQ(st.touching, 1);
+    EXPECT_EQ(st.rattlers[0], 2);
+    const bool loaded = 1e4 * h >= NetworkStatistics::kLoadFree;
+    EXPECT_EQ(st.load_free[0], loaded ? 0 : 2) << "h = " << h;
+    EXPECT_EQ(st.loaded_rattlers, loaded ? 2 : 0) << "h = " << h;
+  }
+}
