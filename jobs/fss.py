@@ -73,22 +73,32 @@ def load_series(outdir):
         except (TypeError, ValueError):
             pass
     # The load rule's x0 (result.json only; absent from files written before 2026-12-20).
-    loads = []
-    for path in results:
-        with open(path) as f:
-            by_load = json.load(f).get("statistics", {}).get("rattlers_by_load")
-        if by_load is None:
-            break
-        loads.append(by_load["x0"]["1"])
-    if len(loads) == len(results):
+    # The samples of series.csv's rows, as every other column; result.json of sample k: sample-kkkk/.
+    loads, kappas, revisions = [], set(), set()
+    for r in rows:
+        path = os.path.join(outdir, f"sample-{int(r['sample']):04d}", "result.json")
+        try:
+            with open(path) as f:
+                result = json.load(f)
+        except OSError:
+            loads = None
+            continue
+        prov = result.get("provenance", {})
+        revisions.add(prov.get("git_revision", "unknown")[:12] + ("+dirty" if prov.get("git_dirty") else ""))
+        stages = result.get("stiffness_stages") or []
+        if stages:
+            kappas.add(stages[-1]["kappa"])
+        by_load = result.get("statistics", {}).get("rattlers_by_load")
+        if by_load is None or loads is None:
+            loads = None
+        else:
+            loads.append(by_load["x0"]["1"])
+    if loads:
         columns["x0_1_by_load"] = np.array(loads)
     # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
-    prov = first.get("provenance", {})
-    revision = prov.get("git_revision", "unknown")[:12] + ("+dirty" if prov.get("git_dirty") else "")
-    stages = first.get("stiffness_stages") or [{}]
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
             "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns,
-            "revision": revision, "kappa": stages[-1].get("kappa")}
+            "revisions": revisions or {"unknown"}, "kappas": kappas}
 
 
 def fit_phi(n, mean, sem, free_alpha=True):
@@ -228,8 +238,8 @@ def main(argv=None):
     fig.tight_layout()
     fig.savefig(os.path.join(args.output, "figure3.png"))
     paper_tables.write(series, {code: ref[2] for code, ref in PAPER.items()}, args.output, counter)
-    revisions = sorted({s["revision"] for s in series})
-    kappas = sorted({s["kappa"] for s in series if s["kappa"] is not None})
+    revisions = sorted(set().union(*(s["revisions"] for s in series)))
+    kappas = sorted(set().union(*(s["kappas"] for s in series)))
     made = (f"Made by jobs/fss.py on {datetime.date.today().isoformat()} from {len(series)} series "
             f"({sum(len(s['phi']) for s in series)} samples) written by phistar {', '.join(revisions)}"
             + (f", stiffness κ = {', '.join(f'{k:g}' for k in kappas)}" if kappas else "") + ".")

@@ -43,7 +43,8 @@ with tempfile.TemporaryDirectory() as tmp:
                             ("C20", 0.7, 1372, [0.7168, 0.7162]), ("C00", 0.0, 1372, [0.635, 0.637]),
                             ("D21", 0.7, 704, [0.7185, 0.719])]:  # long agitation: tabled, not fitted
         d = os.path.join(tmp, job)
-        os.makedirs(os.path.join(d, "sample-0000"))
+        for k in range(len(phis)):
+            os.makedirs(os.path.join(d, f"sample-{k:04d}"))
         # D20 also carries the network statistics, each sample at the paper's Tables 2–3 value ± a little
         # (z11 at +10 σ_paper instead: one cell that must be counted as off).
         t2, t3 = paper_tables.TABLE2["D20"], paper_tables.TABLE3["D20"]
@@ -61,9 +62,12 @@ with tempfile.TemporaryDirectory() as tmp:
             species.append({"diameter": 3.0, "count": 1, "volume_fraction": p})
         with open(os.path.join(d, "sample-0000", "result.json"), "w") as f:
             result = {"job": job, "system": {"grains": N, "species": species}}
-            if job == "D20":  # the load rule's x0, read from result.json
+            if job == "D20":  # the load rule's x0, read from each sample's result.json
                 result["statistics"] = {"rattlers_by_load": {"grains": 90, "x0": {"1": 0.1375, "2": 0.0}}}
             json.dump(result, f)
+        for k in range(1, len(phis)):
+            with open(os.path.join(d, f"sample-{k:04d}", "result.json"), "w") as f:
+                json.dump(result, f)
         dirs.append(d)
     report = os.path.join(tmp, "report")
     check("fss.py exits 0", fss.main(dirs + ["-o", report]) == 0)
