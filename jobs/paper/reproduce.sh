@@ -18,7 +18,7 @@ codes=("$@")
 # Longest samples first, so that the queue ends on short ones. Mean seconds per sample on one core
 # at κ = 1e4 (bench/RESULTS.md, 2026-12-13 "sixth session"): A00 216, A01 93, B20 49, B10 30, B21 58,
 # B11 39, C00 16, C11 18, C01 14, C10 10, C20 13, D21 4.9, D20 6.4, D10 5.3, E20 2.4. At κ = 3e4 (the
-# jobs' stiffness since 2026-12-20) the order holds; the times grow, A00's most (docs/user-guide.md).
+# jobs' stiffness since 2026-12-20) the times grow, A00's most (docs/user-guide.md); the order is not re-measured.
 [ ${#codes[@]} -gt 0 ] || codes=(A00 A01 B20 B10 B21 B11 C00 C11 C01 C10 C20 D21 D20 D10 E20)
 phistar=${PHISTAR:-$root/build/app/phistar}
 [ -x "$phistar" ] || { echo "$0: no phistar executable at $phistar (build first, or set PHISTAR)" >&2; exit 2; }
