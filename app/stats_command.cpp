@@ -30,11 +30,11 @@ int stats_command(const std::string& state_path, const std::string& json_path) {
   if (root) {
     try {
       f = io::read_state_file(state_path);
-      // A seed file (a hard-sphere state) has no contacts: its order parameters still mean
-      // something (crystallisation along an LS growth, docs/protocol.md §4).
       if (!f.checkpoint_values.empty())
         throw std::runtime_error(state_path +
                                  ": a checkpoint, not a final state: `phistar run` continues it");
+      // A seed file (a hard-sphere state) has no contacts: its order parameters still mean
+      // something (crystallisation along an LS growth, docs/protocol.md §4).
       seed = f.observables.count("equilibrated") == 0;
       job_text = seed ? std::string() : f.job_text;
       if (!seed)
