@@ -117,15 +117,24 @@ TEST(Statistics, BinaryIdentitiesHold) {
                 1e-12);
 }
 
-TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
-  // Diluted FCC in contact (cell shrunk 0.1 %): degrees 0–12, cascades.
+namespace {
+/// Diluted FCC in contact (cell shrunk 0.1 %): degrees 0–12, cascades of rattlers.
+struct DilutedFccInContact {
   PeriodicCell cell;
-  DemParticles p = particles_from(phistar::testing::diluted_fcc(), cell);
-  for (double& L : cell.length) L *= 0.999;
-  NeighbourList list(0.2);
-  list.build(p, cell);
+  DemParticles p;
+  NeighbourList list{0.2};
   SerialDomain domain;
-  const ContactNetwork net = find_contact_network(p, cell, list, domain);
+  DilutedFccInContact() : p(particles_from(phistar::testing::diluted_fcc(), cell)) {
+    for (double& L : cell.length) L *= 0.999;
+    list.build(p, cell);
+  }
+};
+}  // namespace
+
+TEST(ContactNetwork, RattlersAreTheComplementOfTheFourCore) {
+  DilutedFccInContact c;
+  const auto& p = c.p;
+  const ContactNetwork net = find_contact_network(p, c.cell, c.list, c.domain);
   // Independent reference: degrees, then a queue of removals.
   const std::size_t n = p.owned;
   std::vector<int> degree(n);
@@ -156,14 +165,10 @@ TEST(Statistics, RattlersByLoad) {
   // The diluted FCC of the test above, every contact overlapping by 1e-3 d: each carries k_n h = 10
   // P d² at κ = 1e4, far above the load rule's 1e-3. So by load the force-free grains are exactly
   // those touching nothing, and the 4-core rattlers that carry load are those touching something.
-  PeriodicCell cell;
-  DemParticles p = particles_from(phistar::testing::diluted_fcc(), cell);
-  for (double& L : cell.length) L *= 0.999;
-  NeighbourList list(0.2);
-  list.build(p, cell);
-  SerialDomain domain;
-  const ContactNetwork net = find_contact_network(p, cell, list, domain);
-  const NetworkStatistics st = network_statistics(p, cell, list, ContactLaw{}, 1.0, domain);
+  DilutedFccInContact c;
+  const auto& p = c.p;
+  const ContactNetwork net = find_contact_network(p, c.cell, c.list, c.domain);
+  const NetworkStatistics st = network_statistics(p, c.cell, c.list, ContactLaw{}, 1.0, c.domain);
   std::int64_t isolated = 0, touching_rattlers = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     const bool touches = net.end(i) > net.begin(i);
