@@ -48,9 +48,9 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
   if (sensitivity) sensitivity->assign(n, 0.0);
 
   // Per pair (once, from the owner of its lower-gid grain): force moments per family, stress,
-  // fabric. Fixed-point layout: [f, f² per family] then stress (6), then fabric (6), then Σ
-  // sensitivity per species.
-  const int F = 2 * S * S, T = F, B = F + 6, V = F + 12;
+  // fabric. Fixed-point layout: [f, f² per family] then stress (6), fabric (6), force-weighted
+  // fabric (6), then Σ sensitivity per species.
+  const int F = 2 * S * S, T = F, B = F + 6, W = F + 12, V = F + 18;
   std::vector<FixedPoint> sums(static_cast<std::size_t>(V + S), 0);
   std::vector<double> carried;  // this rank's force-carrying pair forces, for the histogram
   auto symmetric_terms = [](double w, const Vec3& a, FixedPoint* out) {
@@ -88,6 +88,7 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
         sums[2 * (a * S + b)] += to_fixed(f);
         sums[2 * (a * S + b) + 1] += to_fixed(f * f);
         symmetric_terms(1.0, nrm, &sums[B]);
+        symmetric_terms(f, nrm, &sums[W]);
         carried.push_back(f);
       }
     }
@@ -132,6 +133,7 @@ NetworkStatistics network_statistics(const DemParticles& p, const PeriodicCell& 
   st.stress = symmetric(T, 1.0 / cell.volume());
   st.fabric = st.contacts > 0 ? symmetric(B, 1.0 / static_cast<double>(st.contacts))
                               : Eigen::Matrix3d::Zero();
+  st.force_fabric = total_f > 0.0 ? symmetric(W, 1.0 / total_f) : Eigen::Matrix3d::Zero();
   st.sensitivity_mean.assign(S, 0.0);
   for (int s = 0; s < S; ++s)
     if (st.grains[s] > 0)

@@ -55,6 +55,10 @@ struct NetworkStatistics {
   Eigen::Matrix3d stress =
       Eigen::Matrix3d::Zero();  ///< (1/V) Σ_c f_c |l_c| n_c ⊗ n_c over touching pairs
   Eigen::Matrix3d fabric = Eigen::Matrix3d::Zero();  ///< ⟨n ⊗ n⟩ over force-carrying contacts
+  /// Σ f n ⊗ n / Σ f over force-carrying contacts: the fabric weighted by the normal force (its
+  /// anisotropy beside the plain fabric's separates the contact-orientation and force parts of a
+  /// deviator).
+  Eigen::Matrix3d force_fabric = Eigen::Matrix3d::Zero();
   std::vector<double> sensitivity_mean;  ///< per species: mean of Σ_l f_kl / P over its grains
   BondOrder order;            ///< Q6, crystal-like grains (filled by DemSystem::statistics)
   PairCorrelation g_largest;  ///< g(r) of the largest species with itself (idem)
