@@ -70,6 +70,7 @@ DemSystem::DemSystem(const DemSnapshot& snapshot, DemOptions options, Domain& do
 void DemSystem::set_targets(const AxisTargets& targets) {
   controller_.set_targets(targets);
   last_check_.equilibrated = false;  // an equilibrium under other targets: the runs go on
+  drift_.clear();                    // Φ under the old targets says nothing of the new equilibrium
   // The next step moves the cell at the rates computed at the end of this one: a prescribed rate
   // takes effect there, a stress target at the controller's next update.
   for (int a = 0; a < 3; ++a)

@@ -149,7 +149,8 @@ class DemSystem {
   /// What drives each axis of the cell now, in units of P (stresses) and 1/τ (strain rates).
   const AxisTargets& targets() const { return controller_.targets(); }
   /// Drives the axes from the next step on (a loading path; the same on every rank): the state is
-  /// no longer taken as an equilibrium until a check under the new targets says so.
+  /// no longer taken as an equilibrium until a check under the new targets says so, and the Φ
+  /// drift criterion starts again (a full window under the new targets).
   void set_targets(const AxisTargets& targets);
   double time_step() const { return dt_; }
   std::uint64_t steps() const { return steps_; }
