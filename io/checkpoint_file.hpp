@@ -4,7 +4,7 @@
 /// and a /checkpoint group with the rest of a DemSystem's state (cell, strain rates, clock, the
 /// controller's exact sums and targets, the Φ history, the stiffness stages, the last check), the
 /// seeding summary, the sample, and two checksums: FNV-1a of the group and a sum of per-row
-/// hashes of the grains, the same whatever rows each reader holds. Formats 3 to 6 are read; 6 is
+/// hashes of the grains, the same whatever rows each reader holds. Formats 3 to 7 are read; 7 is
 /// written. Serial: the collective writing and the choice of a checkpoint live in app/.
 #pragma once
 
@@ -17,8 +17,9 @@
 
 namespace phistar::io {
 
-/// 3: settled_since; 4: stiffness_stages; 5: last_check; 6: controller_targets, exact levels.
-constexpr std::int64_t kCheckpointFormat = 6;
+/// 3: settled_since; 4: stiffness_stages; 5: last_check; 6: controller_targets, exact levels;
+/// 7: stress_path (a [loading] path's state, when one has begun).
+constexpr std::int64_t kCheckpointFormat = 7;
 
 /// What result.json reports of the seeding stage, kept across a restart.
 struct SeedSummary {
@@ -33,7 +34,10 @@ struct Checkpoint {
   double wall_seconds = 0.0;  ///< spent on the sample before the checkpoint
   std::uint64_t sample = 0;
   std::int64_t format = kCheckpointFormat;
-  std::string job_text;              ///< the resolved job that made it
+  std::string job_text;  ///< the resolved job that made it
+  /// The state of a [loading] path begun before the checkpoint, as the app's driver saved it
+  /// (empty: none — the isotropic compaction).
+  std::vector<double> stress_path;
   std::int64_t rows_checksum = 0;    ///< of the rows read (sum them over readers …)
   std::int64_t stored_checksum = 0;  ///< … and compare with this, of all rows
 };
@@ -46,7 +50,8 @@ std::int64_t rows_checksum(const std::vector<engine::dem::GrainRecord>& rows);
 /// part of `s` (its grains are not read); the grain rows and their checksum are the writer's.
 StateFile checkpoint_shared_part(const engine::dem::DemSnapshot& s, double packing_fraction,
                                  const SeedSummary& seed, double wall_seconds, std::uint64_t sample,
-                                 const std::string& job_text);
+                                 const std::string& job_text,
+                                 const std::vector<double>& stress_path = {});
 
 /// The per-grain datasets a checkpoint adds to a state file, for these rows.
 void add_restart_rows(StateFile& f, const std::vector<engine::dem::GrainRecord>& rows);

@@ -15,6 +15,7 @@
 
 #include "composition.hpp"
 #include "dem/dem_options.hpp"
+#include "dem/stress_path.hpp"
 #include "ls/seeding.hpp"
 
 namespace phistar::io {
@@ -63,6 +64,22 @@ struct DemSection {
   std::string partition = "grid";
 };
 
+/// [loading]: what follows the isotropic equilibrium (docs/protocol.md §6). One path today: stress
+/// steps, σ_axis = R·P raised by ratio_step while the other two stay at P (engine/dem/stress_path).
+struct LoadingSection {
+  std::string path = "stress_steps";
+  std::int64_t axis = 1;  ///< the major principal axis, 1 to 3 (x, y, z)
+  std::int64_t refinements = engine::dem::StressPathOptions{}.refinements;
+  engine::dem::StressPathOptions steps;  ///< (its axis and refinements are the two above)
+
+  /// The engine's options, the axis counted from 0.
+  engine::dem::StressPathOptions stress_path() const {
+    engine::dem::StressPathOptions o = steps;
+    o.axis = static_cast<int>(axis - 1), o.refinements = static_cast<int>(refinements);
+    return o;
+  }
+};
+
 /// [series]: how many independent samples `phistar run` makes of the job (sample k uses random
 /// stream k).
 struct SeriesSection {
@@ -93,6 +110,8 @@ struct Job {
   AgitationSection agitation;
   bool has_dem = false;
   DemSection dem;
+  bool has_loading = false;
+  LoadingSection loading;
   SeriesSection series;
   OutputSection output;
   std::map<std::string, long> lines;  ///< dotted key → source line, for errors found after parsing

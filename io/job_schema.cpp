@@ -493,6 +493,57 @@ TableSpec dem_table() {
   return t;
 }
 
+// ---- [loading]
+void loading_rules(Job& job, const RuleContext& c) {
+  const auto& l = job.loading;
+  if (!job.has_loading) return;  // (the rules of every table run)
+  if (!job.has_dem) c.fail("path", "needs a [dem] table: the path starts from its equilibrium");
+  const engine::Vec3& s = job.dem.options.target_stress;
+  if (s[0] != s[1] || s[1] != s[2])
+    c.fail("path",
+           "starts from an isotropic equilibrium: [dem] stress must be three equal numbers, not [" +
+               fmt(s[0]) + ", " + fmt(s[1]) + ", " + fmt(s[2]) + "]");
+  if (l.steps.max_ratio < 1.0 + l.steps.ratio_step)
+    c.fail("max_ratio", "must be at least 1 + ratio_step = " + fmt(1.0 + l.steps.ratio_step));
+}
+
+TableSpec loading_table() {
+  TableSpec t{"loading",
+              "A deviatoric loading path after the isotropic equilibrium (docs/protocol.md §6): "
+              "the major stress raised in steps to the loss of stability",
+              false, ""};
+  t.present = &Job::has_loading;
+  t.keys = {
+      choice<std::string>(
+          "path", {{"stress_steps", "stress_steps"}},
+          +[](Job& j) -> std::string& { return j.loading.path; },
+          "stress_steps: σ_axis = R·P, the other two at P, R raised by ratio_step, each step to "
+          "equilibrium"),
+      integer(
+          "axis", +[](Job& j) -> std::int64_t& { return j.loading.axis; }, 1, 3, "",
+          "the major principal axis (1, 2, 3: x, y, z)"),
+      number(
+          "ratio_step", +[](Job& j) -> double& { return j.loading.steps.ratio_step; }, above(0, 1),
+          "", "ΔR, the rise of R = σ_axis / P per step"),
+      number(
+          "max_ratio", +[](Job& j) -> double& { return j.loading.steps.max_ratio; }, above(1, 100),
+          "", "the largest R tried (a path stable there ends without a bracket)"),
+      integer(
+          "refinements", +[](Job& j) -> std::int64_t& { return j.loading.refinements; }, 0, 30, "",
+          "bisections of [last stable R, first unstable R], each from the last stable state"),
+      number(
+          "step_max_time", +[](Job& j) -> double& { return j.loading.steps.step_max_time; },
+          above(0, 1e6), "τ", "a step not in equilibrium after this long is unstable"),
+      number(
+          "step_max_strain", +[](Job& j) -> double& { return j.loading.steps.step_max_strain; },
+          above(0, 1), "",
+          "a step whose strain along the axis grows past this (from the step's start) is "
+          "unstable: the sample flows"),
+  };
+  t.rules = loading_rules;
+  return t;
+}
+
 TableSpec series_table() {
   TableSpec t{"series", "How many independent samples `phistar run` makes", false, ""};
   t.keys = {integer(
@@ -565,8 +616,8 @@ std::string value_text(const KeyValue& v) {
 
 const std::vector<TableSpec>& job_schema() {
   static const std::vector<TableSpec> tables = {
-      job_table(), system_table(), placement_table(), agitation_table(),
-      dem_table(), series_table(), output_table()};
+      job_table(), system_table(),  placement_table(), agitation_table(),
+      dem_table(), loading_table(), series_table(),    output_table()};
   return tables;
 }
 

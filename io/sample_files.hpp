@@ -23,6 +23,9 @@ inline constexpr const char* kFinalXdmf = "final.xdmf";
 inline constexpr const char* kResult = "result.json";
 inline constexpr const char* kJobFile = "job.toml";  ///< the resolved job the sample was run for
 inline constexpr const char* kTrajectory = "trajectory.h5";
+/// A [loading] path's table (one row per step) and its last stable state (removed at the end).
+inline constexpr const char* kPathTable = "path.csv";
+inline constexpr const char* kPathStable = "path-stable.h5";
 inline constexpr const char* kSeries = "series.csv";
 inline constexpr const char* kSweep = "sweep.csv";
 
