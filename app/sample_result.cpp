@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "sample_result.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "statistics_report.hpp"
@@ -41,6 +43,7 @@ void fields(R& r, V&& v) {
   v("criteria", r.criteria, kOptional);
   v("seed", r.seed, kSeries);
   v("statistics", r.statistics, kSeries);
+  v("stress_path", r.stress_path, kSeries | kOptional);
   v("provenance", r.provenance, kOptional);
 }
 template <typename R, typename V>
@@ -98,7 +101,9 @@ Json encode(const T& x);
 struct Writer {
   Json& j;
   template <typename T>
-  void operator()(const char* key, const T& x, unsigned = kResultOnly) const {
+  void operator()(const char* key, const T& x, unsigned column = kResultOnly) const {
+    if constexpr (std::is_same_v<T, Json>)
+      if ((column & kOptional) && x.is_null()) return;  // (read back as null)
     j[key] = encode(x);
   }
 };
@@ -163,6 +168,14 @@ struct SeriesColumns {
     if constexpr (Structured<const T>) {
       fields(x, SeriesColumns{out});
     } else if constexpr (std::is_same_v<T, Json>) {
+      if (std::string(key) == "stress_path") {
+        if (x.is_null()) return;
+        for (const char* k : {"last_stable_ratio", "first_unstable_ratio", "phi_isotropic",
+                              "delta_phi", "eps_1_last_stable", "q_over_p_last_stable"})
+          out.emplace_back(std::string("path_") + k,
+                           x.at(k).is_null() ? std::nan("") : x.at(k).template get<double>());
+        return;
+      }
       for (auto& c : statistics_series_columns(x)) out.push_back(std::move(c));
     } else if constexpr (std::is_arithmetic_v<T>) {
       out.emplace_back(key, static_cast<double>(x));

@@ -58,6 +58,9 @@ struct SampleResult {
   Criteria criteria;
   Seed seed;
   nlohmann::ordered_json statistics;  ///< statistics_report.hpp
+  /// A [loading] path's summary (app/stress_path_run.hpp); null, and absent from result.json,
+  /// without one. The sample's other values are then those of the path's last stable state.
+  nlohmann::ordered_json stress_path;
   io::Provenance provenance;
 
   nlohmann::ordered_json to_json() const;

@@ -23,6 +23,7 @@
 #include "seed_command.hpp"
 #include "state_output.hpp"
 #include "statistics_report.hpp"
+#include "stress_path_run.hpp"
 #include "text_file.hpp"
 #include "xdmf.hpp"
 
@@ -120,27 +121,6 @@ std::string no_room(const fs::path& path, std::uint64_t bytes) {
   }
   return "";
 }
-
-/// Checkpoints as [output] asks: due by rank 0's clock (the ranks' clocks differ), taken by all.
-class CheckpointClock {
- public:
-  CheckpointClock(const io::OutputSection& out, std::uint64_t steps)
-      : out_(out), last_(Clock::now()), last_steps_(steps) {}
-  bool enabled() const { return out_.checkpoint_minutes > 0.0 || out_.checkpoint_steps > 0; }
-  bool due(const decomposition::Communicator& comm, std::uint64_t steps) const {
-    const bool mine =
-        (out_.checkpoint_minutes > 0.0 && seconds_since(last_) >= 60.0 * out_.checkpoint_minutes) ||
-        (out_.checkpoint_steps > 0 &&
-         steps - last_steps_ >= static_cast<std::uint64_t>(out_.checkpoint_steps));
-    return shared_flag(comm, mine);
-  }
-  void taken(std::uint64_t steps) { last_ = Clock::now(), last_steps_ = steps; }
-
- private:
-  const io::OutputSection& out_;
-  Clock::time_point last_;
-  std::uint64_t last_steps_;
-};
 
 /// The DEM stage to equilibrium or the time cap, with progress lines and checkpoints; the state
 /// at the cap is kept as a checkpoint (unless [output] turns them off), which a rerun with a
@@ -385,13 +365,36 @@ SampleOutcome run_sample(const io::Job& job, const fs::path& dir, std::uint64_t 
   s.seed.state = {};  // scattered: rank 0 no longer needs the whole state
   if (s.restart) s.restart->checkpoint.snapshot.grains = {};
   engine::dem::EquilibriumCheck c;
-  const ExitStatus compacted = compact(job, dir, sample, comm, dem, s, wall0, c);
+  // A checkpoint taken on a loading path is past the compaction.
+  const std::vector<double> on_path =
+      s.restart ? s.restart->checkpoint.stress_path : std::vector<double>{};
+  const ExitStatus compacted =
+      on_path.empty() ? compact(job, dir, sample, comm, dem, s, wall0, c) : ExitStatus::ok;
   if (compacted == ExitStatus::failure) {
     outcome.status = compacted;
     return outcome;
   }
+  if (job.has_loading && compacted == ExitStatus::ok) {
+    try {
+      PathOutcome path = run_stress_path(job, dir, sample, comm, system, domain, on_path, s.summary,
+                                         s.wall_before, wall0, c);
+      outcome.result.stress_path = std::move(path.summary);
+    } catch (const engine::dem::BlowUpError& e) {  // every rank alike
+      report_blow_up(dir, comm, *system, e.what(), e.pairs());
+      outcome.status = ExitStatus::failure;
+      return outcome;
+    } catch (const std::runtime_error& e) {  // a state file of the path (every rank alike)
+      if (comm.rank() == 0) std::fprintf(stderr, "error: %s\n", e.what());
+      outcome.status = ExitStatus::failure;
+      return outcome;
+    }
+  }
   const ExitStatus written =
-      write_outputs(job, dir, sample, comm, dem, c, s, *partition, wall0, outcome.result);
+      write_outputs(job, dir, sample, comm, *system, c, s, *partition, wall0, outcome.result);
+  if (job.has_loading && written == ExitStatus::ok && comm.rank() == 0) {
+    std::error_code ec;  // (final.h5 is that state now)
+    fs::remove(dir / io::kPathStable, ec);
+  }
   outcome.status = written == ExitStatus::ok ? compacted : written;
   return outcome;
 }
