@@ -374,6 +374,14 @@ SampleOutcome run_sample(const io::Job& job, const fs::path& dir, std::uint64_t 
     outcome.status = compacted;
     return outcome;
   }
+  if (job.has_loading && compacted != ExitStatus::ok)  // (the columns of series.csv stay the same)
+    outcome.result.stress_path = {{"path", job.loading.path},
+                                  {"last_stable_ratio", nullptr},
+                                  {"first_unstable_ratio", nullptr},
+                                  {"phi_isotropic", nullptr},
+                                  {"delta_phi", nullptr},
+                                  {"eps_1_last_stable", nullptr},
+                                  {"q_over_p_last_stable", nullptr}};
   if (job.has_loading && compacted == ExitStatus::ok) {
     try {
       PathOutcome path = run_stress_path(job, dir, sample, comm, system, domain, on_path, s.summary,
@@ -383,6 +391,9 @@ SampleOutcome run_sample(const io::Job& job, const fs::path& dir, std::uint64_t 
       report_blow_up(dir, comm, *system, e.what(), e.pairs());
       outcome.status = ExitStatus::failure;
       return outcome;
+    } catch (const std::overflow_error& e) {  // a non-finite sum: this rank alone knows
+      report_blow_up(dir, comm, *system, e.what(), "");
+      throw;                                 // the caller aborts every rank
     } catch (const std::runtime_error& e) {  // a state file of the path (every rank alike)
       if (comm.rank() == 0) std::fprintf(stderr, "error: %s\n", e.what());
       outcome.status = ExitStatus::failure;

@@ -185,17 +185,37 @@ PathOutcome run_stress_path(const io::Job& job, const fs::path& dir, std::uint64
   PathOutcome out;
   PathState st(StressPath{o});
   const fs::path stable_file = dir / io::kPathStable;
+  // A failed write is agreed on by every rank (else the others would wait in the next collective):
+  // path.csv and path-stable.h5 stop the sample; a periodic checkpoint is skipped.
+  const auto agreed = [&](const auto& write) {
+    std::string error;
+    try {
+      write();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    if (comm.any(!error.empty()))
+      throw std::runtime_error(error.empty() ? "a write failed on another rank" : error);
+  };
   const auto write_table = [&] {
-    if (root) io::write_text_atomically((dir / io::kPathTable).string(), table_text(st.rows));
+    agreed([&] {
+      if (root) io::write_text_atomically((dir / io::kPathTable).string(), table_text(st.rows));
+    });
+  };
+  const auto write_stable = [&](const DemSystem& d) {
+    agreed([&] {
+      write_state_checkpoint(stable_file, comm, d, job, sample, seed, wall(), st.save());
+    });
   };
   if (saved.empty()) {  // the isotropic equilibrium: row 0, the first state to go back to
     st.l0 = system->cell().length;
     st.start_time = system->time(), st.start_steps = system->steps();
     st.rows.push_back(row_of(*system, st, o.axis, 1.0, true, c));
-    write_state_checkpoint(stable_file, comm, *system, job, sample, seed, wall(), st.save());
+    write_stable(*system);
     write_table();
   } else {
     st = PathState::restore(o, saved);
+    write_table();  // (the rows the checkpoint carried)
   }
   if (root)
     std::printf(
@@ -230,7 +250,11 @@ PathOutcome run_stress_path(const io::Job& job, const fs::path& dir, std::uint64
       if (root && dem.time() >= next_line)
         progress.after_interval(dem, c), next_line = dem.time() + job.dem.progress_interval;
       if (clock.due(comm, dem.steps())) {
-        write_checkpoint(dir, comm, dem, job, sample, seed, wall(), st.save());
+        try {
+          agreed([&] { write_checkpoint(dir, comm, dem, job, sample, seed, wall(), st.save()); });
+        } catch (const std::runtime_error& e) {
+          if (root) std::printf("  checkpoint  SKIPPED (%s); the path goes on\n", e.what());
+        }
         clock.taken(dem.steps());
       }
     }
@@ -246,7 +270,7 @@ PathOutcome run_stress_path(const io::Job& job, const fs::path& dir, std::uint64
           static_cast<unsigned long long>(r[21]), r[3], r[6], r[7], r[12], r[11]);
     write_table();
     if (stable) {
-      write_state_checkpoint(stable_file, comm, dem, job, sample, seed, wall(), st.save());
+      write_stable(dem);
       continue;
     }
     // Back to the last stable state (the unstable step flowed), with the plan as it is now; a
@@ -265,7 +289,11 @@ PathOutcome run_stress_path(const io::Job& job, const fs::path& dir, std::uint64
           fs::remove(path, ec);
         }
     if (clock.enabled()) {
-      write_checkpoint(dir, comm, *system, job, sample, seed, wall(), st.save());
+      try {
+        agreed([&] { write_checkpoint(dir, comm, *system, job, sample, seed, wall(), st.save()); });
+      } catch (const std::runtime_error& e) {
+        if (root) std::printf("  checkpoint  SKIPPED (%s); the path goes on\n", e.what());
+      }
       clock.taken(system->steps());
     }
   }

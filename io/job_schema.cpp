@@ -503,8 +503,13 @@ void loading_rules(Job& job, const RuleContext& c) {
     c.fail("path",
            "starts from an isotropic equilibrium: [dem] stress must be three equal numbers, not [" +
                fmt(s[0]) + ", " + fmt(s[1]) + ", " + fmt(s[2]) + "]");
-  if (l.steps.max_ratio < 1.0 + l.steps.ratio_step)
+  // (the plan's slack: max_ratio = 1 + ΔR as written is tried despite round-off)
+  if (l.steps.max_ratio * (1.0 + 1e-12) < 1.0 + l.steps.ratio_step)
     c.fail("max_ratio", "must be at least 1 + ratio_step = " + fmt(1.0 + l.steps.ratio_step));
+  // Each step restarts the Φ drift window: a shorter step could never be stable.
+  if (l.steps.step_max_time <= job.dem.options.phi_drift_window)
+    c.fail("step_max_time",
+           "must exceed [dem] phi_drift_window = " + fmt(job.dem.options.phi_drift_window) + " τ");
 }
 
 TableSpec loading_table() {
