@@ -5,8 +5,10 @@
     /usr/bin/python3 jobs/fss.py OUTDIR... -o REPORT/
 
 Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result.json). Writes
-REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M),
-REPORT/table2.md and table3.md (the paper's Tables 2–3 beside ours, jobs/paper_tables.py), REPORT/summary.md
+REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M, and
+for each series beyond 3 combined errors the reason jobs/paper/reasons.toml names, or "no measured reason"),
+REPORT/table2.md and table3.md (the paper's Tables 2–3 beside ours, jobs/paper_tables.py), REPORT/order.md (the
+local crystal-like order and the large grains' clustering per series, beside Φ*), REPORT/summary.md
 (how many cells agree), REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
 the monodisperse values shifted by +0.09, O'Hern's relation (shifted likewise) in green.
 Fits per p, over the fast-assembly series (the paper's long-agitation A01 B11 C11 B21 D21 are tabled only):
@@ -21,7 +23,9 @@ import glob
 import json
 import math
 import os
+import re
 import sys
+import tomllib
 
 import matplotlib
 
@@ -47,6 +51,8 @@ PAPER = {
 # The paper's long-agitation series: a different protocol (more ordered / denser states), so they are tabled but
 # kept out of the N-scaling fits and Figure 3, which are of the fast-assembly limit (docs/protocol.md §2).
 LONG_AGITATION = {"A01", "B11", "C11", "B21", "D21"}
+REASONS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper", "reasons.toml")
+REASON_STATUS = ("measured", "inferred", "open")
 OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
 MONO_SHIFT = 0.09
 
@@ -74,7 +80,7 @@ def load_series(outdir):
             pass
     # The load rule's x0 (result.json only; absent from files written before 2026-12-20).
     # The samples of series.csv's rows, as every other column; result.json of sample k: sample-kkkk/.
-    loads, kappas, revisions = [], set(), set()
+    loads, kappas, revisions, segregation = [], set(), set(), []
     for r in rows:
         path = os.path.join(outdir, f"sample-{int(r['sample']):04d}", "result.json")
         try:
@@ -88,17 +94,49 @@ def load_series(outdir):
         stages = result.get("stiffness_stages") or []
         if stages:
             kappas.add(stages[-1]["kappa"])
-        by_load = result.get("statistics", {}).get("rattlers_by_load")
+        stats = result.get("statistics", {})
+        z, z_random = stats.get("z", {}), stats.get("z_random_mixing", {})
+        if "22" in z and z_random.get("22", 0) > 0:
+            segregation.append(z["22"] / z_random["22"])
+        by_load = stats.get("rattlers_by_load")
         if by_load is None or loads is None:
             loads = None
         else:
             loads.append(by_load["x0"]["1"])
     if loads:
         columns["x0_1_by_load"] = np.array(loads)
+    if segregation and len(segregation) == len(rows):
+        columns["z22_over_random"] = np.array(segregation)  # > 1: the large grains touch more than at random
     # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
             "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns,
             "revisions": revisions or {"unknown"}, "kappas": kappas}
+
+
+def load_reasons(path):
+    """code → {reason, status, experiment}: why a series lies beyond 3 combined errors of the paper (reasons.toml).
+    Every entry is checked: a known series code, a non-empty reason, status "measured", "inferred" or "open", and an
+    experiment anchor in docs/paper/experiments.md; anything else is an error naming the file and the key."""
+    with open(path, "rb") as f:
+        try:
+            table = tomllib.load(f)
+        except tomllib.TOMLDecodeError as e:
+            raise ValueError(f"{path}: {e}") from None
+    out = {}
+    for code, entry in table.items():
+        where = f"{path}: [{code}]"
+        if code not in PAPER:
+            raise ValueError(f"{where}: not a series of the paper's Table 1 ({', '.join(sorted(PAPER))})")
+        if not isinstance(entry, dict) or set(entry) != {"reason", "status", "experiment"}:
+            raise ValueError(f"{where}: needs exactly the keys reason, status and experiment")
+        if not isinstance(entry["reason"], str) or not entry["reason"].strip():
+            raise ValueError(f"{where}: reason must be a non-empty string")
+        if entry["status"] not in REASON_STATUS:
+            raise ValueError(f"{where}: status = {entry['status']!r}, allowed: {', '.join(REASON_STATUS)}")
+        if not isinstance(entry["experiment"], str) or not re.fullmatch(r"[a-z0-9-]+", entry["experiment"]):
+            raise ValueError(f"{where}: experiment must be an anchor of docs/paper/experiments.md ([a-z0-9-]+)")
+        out[code] = entry
+    return out
 
 
 def fit_phi(n, mean, sem, free_alpha=True):
@@ -151,7 +189,14 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdirs", nargs="+", help="series directories written by phistar run")
     ap.add_argument("-o", "--output", required=True, help="report directory")
+    ap.add_argument("--reasons", default=REASONS, help="why series lie beyond 3 combined errors (TOML; default "
+                    "jobs/paper/reasons.toml)")
     args = ap.parse_args(argv)
+    try:
+        reasons = load_reasons(args.reasons)
+    except (OSError, ValueError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     series = []
     for d in args.outdirs:
         try:
@@ -162,6 +207,7 @@ def main(argv=None):
     os.makedirs(args.output, exist_ok=True)
 
     counter = paper_tables.Counter()
+    beyond = []  # (code, Δ/σc) of the series beyond 3 combined errors
     lines = ["| series | p | N | M | ⟨Φ*⟩ | std | paper ⟨Φ*⟩ ± ΔΦ* | (ours − paper)/(ΔΦ*/√M) | (ours − paper)/σc "
              "| all equilibrated |",
              "|---|---|---|---|---|---|---|---|---|---|"]
@@ -174,6 +220,8 @@ def main(argv=None):
             _, _, sc = paper_tables.combined(s["phi"], m, ref[4], ref[2])
             d = (mean - ref[3]) / sc
             counter.add("Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors)", abs(d) <= 2, abs(d) <= 3)
+            if abs(d) > 3:
+                beyond.append((s["job"], d))
             cmp = f"{ref[3]} ± {ref[4]} | {(mean - ref[3]) / (ref[4] / math.sqrt(m)):+.1f} | {d:+.1f}"
         else:
             cmp = "— | — | —"
@@ -212,6 +260,16 @@ def main(argv=None):
                 alpha += " (the free-α fit did not converge)"
             f.write(f"\np = {p}: Φ∞ = {ph['phi_inf']:.5f} ± {ph['phi_inf_err']:.5f}, δ0 = {ph['delta0']:.4f} ± "
                     f"{ph['delta0_err']:.4f}, {alpha} (sizes {fit['sizes']})\n")
+        if beyond:
+            f.write("\n## Beyond 3 combined errors\n\nThe reason is measured when an experiment on the protocol "
+                    "produced it, inferred when the experiments point to it but none tests it, open when none is "
+                    "found yet (the entry then says what the experiments ruled out; jobs/paper/reasons.toml).\n\n")
+            for code, d in beyond:
+                r = reasons.get(code)
+                text = "no measured reason." if not r else (
+                    ("no reason found yet; " if r["status"] == "open" else "") + r["reason"].strip()
+                    + f" ({r['status']}; [experiments.md](experiments.md#{r['experiment']}))")
+                f.write(f"- **{code}** ({d:+.1f} σc): {text}\n")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=100)
     colours = {0.0: "tab:blue", 0.5: "tab:red", 0.7: "tab:purple"}
@@ -238,13 +296,21 @@ def main(argv=None):
     fig.tight_layout()
     fig.savefig(os.path.join(args.output, "figure3.png"))
     paper_tables.write(series, {code: ref[2] for code, ref in PAPER.items()}, args.output, counter)
+    paper_tables.write_order(series, {code: ref[3] for code, ref in PAPER.items()}, args.output)
     revisions = sorted(set().union(*(s["revisions"] for s in series)))
     kappas = sorted(set().union(*(s["kappas"] for s in series)))
     made = (f"Made by jobs/fss.py on {datetime.date.today().isoformat()} from {len(series)} series "
             f"({sum(len(s['phi']) for s in series)} samples) written by phistar {', '.join(revisions)}"
             + (f", stiffness κ = {', '.join(f'{k:g}' for k in kappas)}" if kappas else "") + ".")
-    paper_tables.write_summary(args.output, counter, made)
-    print(f"wrote {args.output}/table1.md, table2.md, table3.md, summary.md, fss.json, figure3.png")
+    by_status = {st: [c for c, _ in beyond if reasons.get(c, {}).get("status", "none") == st]
+                 for st in REASON_STATUS + ("none",)}
+    note = ("Table 1 beyond 3 combined errors: " + ("none." if not beyond else "; ".join(
+        f"{label} {', '.join(by_status[st])}" for st, label in
+        (("measured", "a measured reason for"), ("inferred", "an inferred one for"),
+         ("open", "none found yet, the candidates ruled out listed, for"), ("none", "no reason for"))
+        if by_status[st]) + " (table1.md says which)."))
+    paper_tables.write_summary(args.output, counter, made, note)
+    print(f"wrote {args.output}/table1.md, table2.md, table3.md, order.md, summary.md, fss.json, figure3.png")
     return 0
 
 

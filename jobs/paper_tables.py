@@ -111,10 +111,37 @@ def write(series, paper_m, output, counter):
                 "(docs/protocol.md §4).\n")
 
 
-def write_summary(output, counter, made=""):
+def write_order(series, paper_phi, output):
+    """order.md: per series, the crystal-like fraction and Q6 (docs/protocol.md §4), and for mixtures z22 over its
+    value at random mixing, beside Φ*: the paper finds long agitation brings "embryonic" order (one size) and
+    the first signs of segregation (mixtures) with a higher Φ*."""
+    lines = ["| series | p | N | M | ⟨Φ*⟩ (paper) | Q6 | crystal-like grains % (max) | z22 / random mixing |",
+             "|---|---|---|---|---|---|---|---|"]
+    for s in sorted(series, key=lambda s: (s["p"], s["job"])):
+        cols = s.get("columns", {})
+        if "q6" not in cols or "crystal_like_fraction" not in cols:
+            continue
+        ref = paper_phi.get(s["job"])
+        crystal = 100 * cols["crystal_like_fraction"]
+        seg = cols.get("z22_over_random")
+        lines.append(f"| {s['job']} | {s['p']} | {s['n']} | {len(s['phi'])} | {float(np.mean(s['phi'])):.5f} "
+                     f"({ref if ref is not None else '—'}) | {float(np.mean(cols['q6'])):.4f} | "
+                     f"{float(np.mean(crystal)):.2f} ({float(np.max(crystal)):.2f}) | "
+                     + ("—" if seg is None else f"{float(np.mean(seg)):.3f} ± {float(np.std(seg, ddof=1)) if len(seg) > 1 else 0:.3f}")
+                     + " |")
+    with open(f"{output}/order.md", "w") as f:
+        f.write("\n".join(lines) + "\n\nMeans over the samples. Crystal-like grains: ≥ 8 bonds whose q6 vectors "
+                "correlate above 0.7 (docs/protocol.md §4); Q6: the global bond order. z22 / random mixing: the "
+                "large–large contacts per large grain over their number if the contacts' ends were paired at random "
+                "(z_random_mixing, docs/output-format.md; > 1: the large grains cluster).\n")
+
+
+def write_summary(output, counter, made="", note=""):
     lines = ([made, ""] if made else []) + [
         "| cells | compared | within 2 combined errors (or the target) | within 3 |", "|---|---|---|---|"]
     for name, (n, ok2, ok3) in counter.cells.items():
         lines.append(f"| {name} | {n} | {ok2} | {ok3} |")
+    if note:
+        lines += ["", note]
     with open(f"{output}/summary.md", "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -41,7 +41,9 @@ with tempfile.TemporaryDirectory() as tmp:
     dirs = []
     for job, p, N, phis in [("E20", 0.7, 352, [0.712, 0.716, 0.714]), ("D20", 0.7, 704, [0.716, 0.7155]),
                             ("C20", 0.7, 1372, [0.7168, 0.7162]), ("C00", 0.0, 1372, [0.635, 0.637]),
-                            ("D21", 0.7, 704, [0.7185, 0.719])]:  # long agitation: tabled, not fitted
+                            ("D21", 0.7, 704, [0.7185, 0.719]),  # long agitation: tabled, not fitted
+                            ("A01", 0.0, 4000, [0.6490, 0.6495]),  # beyond 3 σc, with a reason in the file below
+                            ("B10", 0.5, 2916, [0.7000, 0.7005])]:  # beyond 3 σc, with none
         d = os.path.join(tmp, job)
         for k in range(len(phis)):
             os.makedirs(os.path.join(d, f"sample-{k:04d}"))
@@ -50,7 +52,8 @@ with tempfile.TemporaryDirectory() as tmp:
         t2, t3 = paper_tables.TABLE2["D20"], paper_tables.TABLE3["D20"]
         stats = {"z_11": t2[0][0] + 10 * t2[0][1], "z_12": t2[1][0], "z_21": t2[2][0], "z_22": t2[3][0],
                  "z_star": t2[4], "x0_1": t2[5] / 100, "F_11": t3[0], "F_12": t3[1], "F_22": t3[2],
-                 "F_rms_over_mean_11": t3[3], "F_rms_over_mean_12": t3[4], "F_rms_over_mean_22": t3[5]}
+                 "F_rms_over_mean_11": t3[3], "F_rms_over_mean_12": t3[4], "F_rms_over_mean_22": t3[5],
+                 "q6": 0.02, "crystal_like_fraction": 0.001}
         names = list(stats) if job == "D20" else []
         with open(os.path.join(d, "series.csv"), "w") as f:
             f.write(",".join(["sample", "equilibrated", "phi_star"] + names) + "\n")
@@ -63,14 +66,18 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(d, "sample-0000", "result.json"), "w") as f:
             result = {"job": job, "system": {"grains": N, "species": species}}
             if job == "D20":  # the load rule's x0, read from each sample's result.json
-                result["statistics"] = {"rattlers_by_load": {"grains": 90, "x0": {"1": 0.1375, "2": 0.0}}}
+                result["statistics"] = {"rattlers_by_load": {"grains": 90, "x0": {"1": 0.1375, "2": 0.0}},
+                                        "z": {"22": 3.5}, "z_random_mixing": {"22": 2.5}}
             json.dump(result, f)
         for k in range(1, len(phis)):
             with open(os.path.join(d, f"sample-{k:04d}", "result.json"), "w") as f:
                 json.dump(result, f)
         dirs.append(d)
     report = os.path.join(tmp, "report")
-    check("fss.py exits 0", fss.main(dirs + ["-o", report]) == 0)
+    reasons = os.path.join(tmp, "reasons.toml")
+    with open(reasons, "w") as f:
+        f.write('[A01]\nreason = "a parent fluid equilibrated deeper"\nstatus = "inferred"\nexperiment = "a01-x"\n')
+    check("fss.py exits 0", fss.main(dirs + ["-o", report, "--reasons", reasons]) == 0)
     table = open(os.path.join(report, "table1.md")).read()
     check("table lists every series with the paper's value", all(j in table for j in ("E20", "D20", "C20", "C00")) and "0.7143 ± 0.002" in table)
     fits = json.load(open(os.path.join(report, "fss.json")))
@@ -84,13 +91,30 @@ with tempfile.TemporaryDirectory() as tmp:
           "| 14.7 (14.7) [+0.0] | 13.8 |" in table2)
     table3 = open(os.path.join(report, "table3.md")).read()
     check("Table 3 holds D20's forces at the paper's values", "| D20 |" in table3 and "5.08 (5.08) [+0.0 %]" in table3)
+    order = open(os.path.join(report, "order.md")).read()
+    check("order.md: D20's Q6, crystal-like fraction (mean, max) and z22 over random mixing; no row without them",
+          "| D20 | 0.7 | 704 | 2 | 0.71575 (0.7165) | 0.0200 | 0.10 (0.10) | 1.400 ± 0.000 |" in order
+          and "| E20 |" not in order)
     summary = open(os.path.join(report, "summary.md")).read()
     check("summary: 3 of D20's 4 z_ij within 2 combined errors, z*, x0 and every force within target",
           "| Table 2, z_ij (within 2 / 3 combined errors) | 4 | 3 | 3 |" in summary
           and "| Table 2, z* (within 0.05) | 1 | 1 | 1 |" in summary and "| Table 3, F_ij (within 5 %) | 3 | 3 | 3 |" in summary)
     check("summary names what it was made from", summary.startswith("Made by jobs/fss.py on ")
-          and "from 5 series (11 samples) written by phistar unknown." in summary)
-    check("summary counts Table 1's cells", "| Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors) | 5 |" in summary)
+          and "from 7 series (15 samples) written by phistar unknown." in summary)
+    check("summary counts Table 1's cells", "| Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors) | 7 | 4 | 5 |" in summary)
+    check("table1.md states the reason of the series beyond 3 σc, or that there is none",
+          "- **A01** (+" in table and "a parent fluid equilibrated deeper (inferred; [experiments.md](experiments.md#a01-x))"
+          in table and "- **B10** (-" in table and "no measured reason." in table)
+    check("summary says which series beyond 3 σc have which kind of reason",
+          "Table 1 beyond 3 combined errors: an inferred one for A01; no reason for B10 (table1.md says which)." in summary)
+    for bad, why in [('[X99]\nreason = "r"\nstatus = "measured"\nexperiment = "a"\n', "an unknown series"),
+                     ('[A01]\nreason = "r"\nstatus = "guessed"\nexperiment = "a"\n', "a status not allowed"),
+                     ('[A01]\nreason = ""\nstatus = "measured"\nexperiment = "a"\n', "an empty reason"),
+                     ('[A01]\nreason = "r"\nstatus = "measured"\n', "a missing key"),
+                     ('[A01\n', "a TOML syntax error")]:
+        with open(reasons, "w") as f:
+            f.write(bad)
+        check(f"a reasons file with {why} exits 2", fss.main(dirs + ["-o", report, "--reasons", reasons]) == 2)
     png = os.path.join(report, "figure3.png")
     with open(png, "rb") as f:
         head = f.read(24)
