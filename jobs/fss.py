@@ -5,8 +5,9 @@
     /usr/bin/python3 jobs/fss.py OUTDIR... -o REPORT/
 
 Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result.json). Writes
-REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M, and
-for each series beyond 3 combined errors the reason jobs/paper/reasons.toml names, or "no measured reason"),
+REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M, the rise
+of Φ* from each fast series to its long-agitation twin beside the paper's, and for each series beyond 3 combined
+errors the reason jobs/paper/reasons.toml names, or "no measured reason"),
 REPORT/table2.md and table3.md (the paper's Tables 2–3 beside ours, jobs/paper_tables.py), REPORT/order.md (the
 local crystal-like order and the large grains' clustering per series, beside Φ*), REPORT/summary.md
 (how many cells agree), REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
@@ -51,6 +52,8 @@ PAPER = {
 # The paper's long-agitation series: a different protocol (more ordered / denser states), so they are tabled but
 # kept out of the N-scaling fits and Figure 3, which are of the fast-assembly limit (docs/protocol.md §2).
 LONG_AGITATION = {"A01", "B11", "C11", "B21", "D21"}
+# (fast, long) series of one size and composition: the paper's main effect, the rise of Φ* with agitation.
+AGITATION_PAIRS = (("A00", "A01"), ("C10", "C11"), ("B10", "B11"), ("D20", "D21"), ("B20", "B21"))
 REASONS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper", "reasons.toml")
 REASON_STATUS = ("measured", "inferred", "open")
 OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
@@ -111,6 +114,28 @@ def load_series(outdir):
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
             "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns,
             "revisions": revisions or {"unknown"}, "kappas": kappas}
+
+
+# The paper's n_coll (collisions per grain of the agitation, docs/protocol.md §7).
+NCOLL = {"A00": 50, "A01": 5000, "C00": 50, "C01": 80, "B10": 860, "B11": 4400, "C10": 850, "C11": 2200, "D10": 850,
+         "B20": 120, "B21": 1650, "C20": 180, "D20": 270, "D21": 850, "E20": 100}
+
+
+def agitation_rises(phis):
+    """[(fast, long, our rise, the paper's, difference / combined error)] for the AGITATION_PAIRS present."""
+    out = []
+    for fast, long in AGITATION_PAIRS:
+        if fast not in phis or long not in phis:
+            continue
+        var, rise = 0.0, 0.0
+        for code, sign in ((fast, -1), (long, +1)):
+            x = np.asarray(phis[code])
+            ref = PAPER[code]
+            rise += sign * float(np.mean(x))
+            var += (float(np.var(x, ddof=1)) if len(x) > 1 else 0.0) / len(x) + ref[4] ** 2 / ref[2]
+        paper = PAPER[long][3] - PAPER[fast][3]
+        out.append((fast, long, rise, paper, (rise - paper) / math.sqrt(var)))
+    return out
 
 
 def load_reasons(path):
@@ -260,6 +285,14 @@ def main(argv=None):
                 alpha += " (the free-α fit did not converge)"
             f.write(f"\np = {p}: Φ∞ = {ph['phi_inf']:.5f} ± {ph['phi_inf_err']:.5f}, δ0 = {ph['delta0']:.4f} ± "
                     f"{ph['delta0_err']:.4f}, {alpha} (sizes {fit['sizes']})\n")
+        rises = agitation_rises({s["job"]: s["phi"] for s in series})
+        if rises:
+            f.write("\n## The rise of Φ* with agitation\n\n| fast → long | n_coll (paper) | ours | paper | "
+                    "(ours − paper)/σc |\n|---|---|---|---|---|\n")
+            for short_code, long_code, ours, paper, d in rises:
+                f.write(f"| {short_code} → {long_code} | {NCOLL[short_code]} → {NCOLL[long_code]} | {ours:+.5f} | "
+                        f"{paper:+.5f} | {d:+.1f} |\n")
+            f.write("\nΦ*(long) − Φ*(fast) of series of one N and p; σc combines the four means' standard errors.\n")
         if beyond:
             f.write("\n## Beyond 3 combined errors\n\nThe reason is measured when an experiment on the protocol "
                     "produced it, inferred when the experiments point to it but none tests it, open when none is "

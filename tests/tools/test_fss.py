@@ -91,6 +91,10 @@ with tempfile.TemporaryDirectory() as tmp:
           "| 14.7 (14.7) [+0.0] | 13.8 |" in table2)
     table3 = open(os.path.join(report, "table3.md")).read()
     check("Table 3 holds D20's forces at the paper's values", "| D20 |" in table3 and "5.08 (5.08) [+0.0 %]" in table3)
+    var = np.var([0.716, 0.7155], ddof=1) / 2 + 0.0012 ** 2 / 20 + np.var([0.7185, 0.719], ddof=1) / 2 + 0.00105 ** 2 / 20
+    check("table1.md: the rise with agitation D20 → D21 beside the paper's, in combined errors",
+          f"| D20 → D21 | 270 → 850 | +0.00300 | +0.00200 | {0.001 / np.sqrt(var):+.1f} |" in table
+          and "C10 → C11" not in table)
     order = open(os.path.join(report, "order.md")).read()
     check("order.md: D20's Q6, crystal-like fraction (mean, max) and z22 over random mixing; no row without them",
           "| D20 | 0.7 | 704 | 2 | 0.71575 (0.7165) | 0.0200 | 0.10 (0.10) | 1.400 ± 0.000 |" in order
