@@ -121,6 +121,8 @@ find_program(PHISTAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(PHISTAR_SYSTEM_PYTHON)
   add_test(NAME tool_fss COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_fss.py)
   set_tests_properties(tool_fss PROPERTIES LABELS "tools" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+  add_test(NAME tool_paired COMMAND ${PHISTAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_paired.py)
+  set_tests_properties(tool_paired PROPERTIES LABELS "tools" TIMEOUT 60)
   add_test(NAME cli_export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:phistar>
            ${MPIEXEC_EXECUTABLE} ${PHISTAR_SYSTEM_PYTHON})
   set_tests_properties(cli_export PROPERTIES LABELS "integration;mpi;tools" TIMEOUT 300 PROCESSORS 2

@@ -1,0 +1,104 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Paired comparison of two runs of the same samples: a protocol experiment against its baseline.
+
+    /usr/bin/python3 jobs/paired.py BASE_DIR VARIANT_DIR [--json OUT.json]
+
+Each directory is a series (or a part of one) written by `phistar run`: sample-KKKK/result.json. Sample k of
+both runs draws random stream k of the job seed, so the two differ only by the job keys the experiment changed.
+Prints, for the samples present in both: ⟨Φ*⟩ of each, the mean paired difference with its standard error
+and their ratio, and the same for z*, z22 (mixtures), the crystal-like fraction, the DEM steps and τ to
+equilibrium, and the collisions per grain of the agitation. A sample that did not reach equilibrium in either
+run is listed and left out of the means. Uses Debian's numpy.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+QUANTITIES = (  # (label, getter of result.json, format)
+    ("Φ*", lambda r: r["phi_star"], ".6f"),
+    ("z*", lambda r: r["statistics"]["z_star"], ".4f"),
+    ("z22", lambda r: r["statistics"]["z"].get("22"), ".3f"),
+    ("crystal-like %", lambda r: 100 * r["statistics"]["crystal_like_fraction"], ".2f"),
+    ("DEM steps", lambda r: r["steps"], ".0f"),
+    ("τ to equilibrium", lambda r: r["tau"], ".1f"),
+    ("collisions / grain", lambda r: r["seed"].get("collisions_per_grain"), ".1f"),
+)
+
+
+def load(directory):
+    """sample index → result.json of a series directory; ValueError when there is none or one is unreadable."""
+    out = {}
+    for path in sorted(glob.glob(os.path.join(directory, "sample-*", "result.json"))):
+        k = int(os.path.basename(os.path.dirname(path)).split("-")[1])
+        try:
+            with open(path) as f:
+                out[k] = json.load(f)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{path}: {e}") from None
+        if "phi_star" not in out[k] or "equilibrated" not in out[k]:
+            raise ValueError(f"{path}: not a finished sample (no phi_star / equilibrated)")
+    if not out:
+        raise ValueError(f"{directory}: no sample-*/result.json")
+    return out
+
+
+def compare(base, variant):
+    """The paired statistics of the samples in both runs (dicts of load())."""
+    common = sorted(set(base) & set(variant))
+    unequilibrated = [k for k in common if not (base[k]["equilibrated"] and variant[k]["equilibrated"])]
+    used = [k for k in common if k not in unequilibrated]
+    rows = []
+    for label, get, fmt in QUANTITIES:
+        try:
+            a = [get(base[k]) for k in used]
+            b = [get(variant[k]) for k in used]
+        except KeyError:
+            continue
+        if not used or any(x is None for x in a + b):
+            continue
+        a, b = np.array(a, float), np.array(b, float)
+        d = b - a
+        sem = float(np.std(d, ddof=1)) / math.sqrt(len(d)) if len(d) > 1 else float("nan")
+        rows.append({"quantity": label, "format": fmt, "base": float(np.mean(a)), "variant": float(np.mean(b)),
+                     "difference": float(np.mean(d)), "difference_sem": sem,
+                     "ratio": float(np.mean(d)) / sem if sem > 0 else float("nan"),
+                     "per_sample": d.tolist()})
+    return {"samples": used, "unequilibrated": unequilibrated, "rows": rows}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("base", help="the baseline series directory")
+    ap.add_argument("variant", help="the same samples under the experiment's job keys")
+    ap.add_argument("--json", help="also write the comparison here")
+    args = ap.parse_args(argv)
+    try:
+        base, variant = load(args.base), load(args.variant)
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    c = compare(base, variant)
+    if not c["samples"]:
+        print(f"error: no equilibrated sample is in both {args.base} and {args.variant}", file=sys.stderr)
+        return 2
+    print(f"{len(c['samples'])} paired samples ({', '.join(map(str, c['samples']))})"
+          + (f"; left out, not equilibrated in one run: {c['unequilibrated']}" if c["unequilibrated"] else ""))
+    print("| quantity | base | variant | mean difference ± s.e. | difference / s.e. |\n|---|---|---|---|---|")
+    for r in c["rows"]:
+        f = r["format"]
+        print(f"| {r['quantity']} | {r['base']:{f}} | {r['variant']:{f}} | {r['difference']:+.3g} ± "
+              f"{r['difference_sem']:.2g} | {r['ratio']:+.1f} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(c, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+# jobs/paired.py: the paired differences of two synthetic runs are the known ones, an unequilibrated sample is
+# left out and named, samples in one run only are ignored, and bad directories exit 2.
+import io
+import json
+import os
+import sys
+import tempfile
+from contextlib import redirect_stdout
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "jobs"))
+import paired  # noqa: E402
+
+failures = 0
+
+
+def check(name, ok):
+    global failures
+    print(("ok: " if ok else "FAIL: ") + name)
+    failures += 0 if ok else 1
+
+
+def write(d, k, phi, z22, equilibrated=True):
+    os.makedirs(os.path.join(d, f"sample-{k:04d}"), exist_ok=True)
+    r = {"phi_star": phi, "equilibrated": equilibrated, "steps": 1000 + k, "tau": 100.0,
+         "seed": {"collisions_per_grain": 860.0},
+         "statistics": {"z_star": 6.06, "z": {"11": 4.1, "22": z22}, "crystal_like_fraction": 0.0}}
+    with open(os.path.join(d, f"sample-{k:04d}", "result.json"), "w") as f:
+        json.dump(r, f)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    base, variant = os.path.join(tmp, "base"), os.path.join(tmp, "variant")
+    shifts = [1e-4, 3e-4, 2e-4]
+    for k, s in enumerate(shifts):
+        write(base, k, 0.70 + 1e-3 * k, 2.5)
+        write(variant, k, 0.70 + 1e-3 * k + s, 2.4)
+    write(base, 3, 0.71, 2.5)  # in the baseline only
+    write(base, 4, 0.71, 2.5)
+    write(variant, 4, 0.72, 2.5, equilibrated=False)  # left out of the means
+    c = paired.compare(paired.load(base), paired.load(variant))
+    rows = {r["quantity"]: r for r in c["rows"]}
+    check("the samples in both runs that equilibrated in both", c["samples"] == [0, 1, 2] and c["unequilibrated"] == [4])
+    check("mean ΔΦ* = 2e-4 with s.e. 1e-4/√3", abs(rows["Φ*"]["difference"] - 2e-4) < 1e-12
+          and abs(rows["Φ*"]["difference_sem"] - 1e-4 / 3 ** 0.5) < 1e-12)
+    check("Δz22 = −0.1, with no spread", abs(rows["z22"]["difference"] + 0.1) < 1e-12 and rows["z22"]["difference_sem"] < 1e-12)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        status = paired.main([base, variant, "--json", os.path.join(tmp, "c.json")])
+    text = out.getvalue()
+    check("main prints the paired table and names the sample left out", status == 0
+          and "3 paired samples (0, 1, 2); left out, not equilibrated in one run: [4]" in text
+          and "| Φ* | 0.701000 | 0.701200 | +0.0002 ± 5.8e-05 | +3.5 |" in text)
+    check("the JSON record holds the per-sample differences",
+          len(json.load(open(os.path.join(tmp, "c.json")))["rows"][0]["per_sample"]) == 3)
+    check("a directory without samples exits 2", paired.main([base, tmp]) == 2)
+    with open(os.path.join(variant, "sample-0000", "result.json"), "w") as f:
+        f.write("{ not json")
+    check("an unreadable result.json exits 2", paired.main([base, variant]) == 2)
+
+sys.exit(1 if failures else 0)
