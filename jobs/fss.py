@@ -7,7 +7,7 @@
 Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result.json). Writes
 REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M, the rise
 of Φ* from each fast series to its long-agitation twin beside the paper's, and for each series beyond 3 combined
-errors the reason jobs/paper/reasons.toml names, or "no measured reason"),
+errors the reason jobs/paper/reasons.toml names, or that it records none),
 REPORT/table2.md and table3.md (the paper's Tables 2–3 beside ours, jobs/paper_tables.py), REPORT/order.md (the
 local crystal-like order and the large grains' clustering per series, beside Φ*), REPORT/summary.md
 (how many cells agree), REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
@@ -56,6 +56,7 @@ LONG_AGITATION = {"A01", "B11", "C11", "B21", "D21"}
 AGITATION_PAIRS = (("A00", "A01"), ("C10", "C11"), ("B10", "B11"), ("D20", "D21"), ("B20", "B21"))
 REASONS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper", "reasons.toml")
 REASON_STATUS = ("measured", "inferred", "open")
+EXPERIMENTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "paper", "experiments.md")
 OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
 MONO_SHIFT = 0.09
 
@@ -138,28 +139,48 @@ def agitation_rises(phis):
     return out
 
 
-def load_reasons(path):
+def anchors(markdown_path):
+    """The anchors of the headings of a markdown file, as GitHub makes them (lower case, punctuation dropped,
+    spaces to hyphens)."""
+    out = set()
+    with open(markdown_path, encoding="utf-8") as f:
+        for line in f:
+            m = re.match(r"#{1,6}\s+(.*)", line)
+            if m:
+                out.add(re.sub(r"\s", "-", re.sub(r"[^\w\s-]", "", m.group(1).strip().lower())))
+    return out
+
+
+def load_reasons(path, experiments=EXPERIMENTS):
     """code → {reason, status, experiment}: why a series lies beyond 3 combined errors of the paper (reasons.toml).
     Every entry is checked: a known series code, a non-empty reason, status "measured", "inferred" or "open", and an
-    experiment anchor in docs/paper/experiments.md; anything else is an error naming the file and the key."""
+    experiment that is the anchor of a heading of docs/paper/experiments.md; anything else is an error naming the
+    file, the entry, the key, the value and what is allowed."""
     with open(path, "rb") as f:
         try:
             table = tomllib.load(f)
         except tomllib.TOMLDecodeError as e:
             raise ValueError(f"{path}: {e}") from None
+    known = anchors(experiments)
+    keys = {"reason", "status", "experiment"}
     out = {}
     for code, entry in table.items():
         where = f"{path}: [{code}]"
         if code not in PAPER:
-            raise ValueError(f"{where}: not a series of the paper's Table 1 ({', '.join(sorted(PAPER))})")
-        if not isinstance(entry, dict) or set(entry) != {"reason", "status", "experiment"}:
-            raise ValueError(f"{where}: needs exactly the keys reason, status and experiment")
+            raise ValueError(f"{where}: not a series of the paper's Table 1 (allowed: {', '.join(sorted(PAPER))})")
+        if not isinstance(entry, dict):
+            raise ValueError(f"{where}: must be a table with the keys {', '.join(sorted(keys))}")
+        if set(entry) != keys:
+            raise ValueError(f"{where}: missing {sorted(keys - set(entry)) or 'none'}, unexpected "
+                             f"{sorted(set(entry) - keys) or 'none'}; allowed keys: {', '.join(sorted(keys))}")
         if not isinstance(entry["reason"], str) or not entry["reason"].strip():
-            raise ValueError(f"{where}: reason must be a non-empty string")
+            raise ValueError(f"{where}: reason = {entry['reason']!r} ({type(entry['reason']).__name__}); "
+                             "allowed: a non-empty string")
         if entry["status"] not in REASON_STATUS:
-            raise ValueError(f"{where}: status = {entry['status']!r}, allowed: {', '.join(REASON_STATUS)}")
-        if not isinstance(entry["experiment"], str) or not re.fullmatch(r"[a-z0-9-]+", entry["experiment"]):
-            raise ValueError(f"{where}: experiment must be an anchor of docs/paper/experiments.md ([a-z0-9-]+)")
+            raise ValueError(f"{where}: status = {entry['status']!r}; allowed: {', '.join(REASON_STATUS)}")
+        if entry["experiment"] not in known:
+            raise ValueError(f"{where}: experiment = {entry['experiment']!r} is not the anchor of a heading of "
+                             f"{experiments} (allowed: {', '.join(sorted(known))})")
         out[code] = entry
     return out
 
@@ -216,9 +237,11 @@ def main(argv=None):
     ap.add_argument("-o", "--output", required=True, help="report directory")
     ap.add_argument("--reasons", default=REASONS, help="why series lie beyond 3 combined errors (TOML; default "
                     "jobs/paper/reasons.toml)")
+    ap.add_argument("--experiments", default=EXPERIMENTS, help="the markdown page whose headings the reasons' "
+                    "experiment anchors name (default docs/paper/experiments.md)")
     args = ap.parse_args(argv)
     try:
-        reasons = load_reasons(args.reasons)
+        reasons = load_reasons(args.reasons, args.experiments)
     except (OSError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -229,6 +252,12 @@ def main(argv=None):
         except (OSError, ValueError, KeyError) as e:
             print(f"error: {d}: {e}", file=sys.stderr)
             return 2
+    jobs = [s["job"] for s in series]
+    twice = sorted({j for j in jobs if jobs.count(j) > 1})
+    if twice:
+        print(f"error: the series {', '.join(twice)} come twice (one folder per series code: compare an experiment "
+              "with its baseline by jobs/paired.py)", file=sys.stderr)
+        return 2
     os.makedirs(args.output, exist_ok=True)
 
     counter = paper_tables.Counter()
@@ -299,7 +328,7 @@ def main(argv=None):
                     "found yet (the entry then says what the experiments ruled out; jobs/paper/reasons.toml).\n\n")
             for code, d in beyond:
                 r = reasons.get(code)
-                text = "no measured reason." if not r else (
+                text = "no reason recorded in jobs/paper/reasons.toml." if not r else (
                     ("no reason found yet; " if r["status"] == "open" else "") + r["reason"].strip()
                     + f" ({r['status']}; [experiments.md](experiments.md#{r['experiment']}))")
                 f.write(f"- **{code}** ({d:+.1f} σc): {text}\n")
@@ -335,12 +364,17 @@ def main(argv=None):
     made = (f"Made by jobs/fss.py on {datetime.date.today().isoformat()} from {len(series)} series "
             f"({sum(len(s['phi']) for s in series)} samples) written by phistar {', '.join(revisions)}"
             + (f", stiffness κ = {', '.join(f'{k:g}' for k in kappas)}" if kappas else "") + ".")
+    stale = sorted(set(reasons) & set(jobs) - {c for c, _ in beyond})
+    if stale:
+        print(f"warning: {args.reasons} gives a reason for {', '.join(stale)}, now within 3 combined errors",
+              file=sys.stderr)
     by_status = {st: [c for c, _ in beyond if reasons.get(c, {}).get("status", "none") == st]
                  for st in REASON_STATUS + ("none",)}
     note = ("Table 1 beyond 3 combined errors: " + ("none." if not beyond else "; ".join(
         f"{label} {', '.join(by_status[st])}" for st, label in
         (("measured", "a measured reason for"), ("inferred", "an inferred one for"),
-         ("open", "none found yet, the candidates ruled out listed, for"), ("none", "no reason for"))
+         ("open", "an open question (the candidates ruled out listed) for"),
+         ("none", "no reason recorded in jobs/paper/reasons.toml for"))
         if by_status[st]) + " (table1.md says which)."))
     paper_tables.write_summary(args.output, counter, made, note)
     print(f"wrote {args.output}/table1.md, table2.md, table3.md, order.md, summary.md, fss.json, figure3.png")

@@ -9,7 +9,8 @@ both runs draws random stream k of the job seed, so the two differ only by the j
 Prints, for the samples present in both: ⟨Φ*⟩ of each, the mean paired difference with its standard error
 and their ratio, and the same for z*, z22 (mixtures), the crystal-like fraction, the DEM steps and τ to
 equilibrium, and the collisions per grain of the agitation. A sample that did not reach equilibrium in either
-run is listed and left out of the means. Uses Debian's numpy.
+run is listed and left out of the means; samples in one run only are named; runs whose samples hold different
+systems (N, species) are refused (exit 2). Uses Debian's numpy.
 """
 import argparse
 import glob
@@ -48,28 +49,41 @@ def load(directory):
     return out
 
 
+def system_of(result):
+    """What must match for two samples to be the same system: N and the species (diameter, count)."""
+    sysd = result.get("system", {})
+    return sysd.get("grains"), [(x.get("diameter"), x.get("count")) for x in sysd.get("species", [])]
+
+
 def compare(base, variant):
-    """The paired statistics of the samples in both runs (dicts of load())."""
+    """The paired statistics of the samples in both runs (dicts of load()). ValueError when a sample's system
+    (N, species) differs between the runs: they are not the same samples."""
     common = sorted(set(base) & set(variant))
+    for k in common:
+        if system_of(base[k]) != system_of(variant[k]):
+            raise ValueError(f"sample {k}: the runs hold different systems ({system_of(base[k])} against "
+                             f"{system_of(variant[k])}): not the same samples")
     unequilibrated = [k for k in common if not (base[k]["equilibrated"] and variant[k]["equilibrated"])]
     used = [k for k in common if k not in unequilibrated]
-    rows = []
+    rows, skipped = [], []
     for label, get, fmt in QUANTITIES:
         try:
             a = [get(base[k]) for k in used]
             b = [get(variant[k]) for k in used]
-        except KeyError:
-            continue
-        if not used or any(x is None for x in a + b):
+        except (KeyError, TypeError):
+            a = b = None
+        if not used or a is None or any(x is None for x in a + b):
+            skipped.append(label)
             continue
         a, b = np.array(a, float), np.array(b, float)
         d = b - a
-        sem = float(np.std(d, ddof=1)) / math.sqrt(len(d)) if len(d) > 1 else float("nan")
+        # One sample, or no spread, has no standard error: None (null in JSON, "—" in the table).
+        sem = float(np.std(d, ddof=1)) / math.sqrt(len(d)) if len(d) > 1 else None
         rows.append({"quantity": label, "format": fmt, "base": float(np.mean(a)), "variant": float(np.mean(b)),
                      "difference": float(np.mean(d)), "difference_sem": sem,
-                     "ratio": float(np.mean(d)) / sem if sem > 0 else float("nan"),
-                     "per_sample": d.tolist()})
-    return {"samples": used, "unequilibrated": unequilibrated, "rows": rows}
+                     "ratio": float(np.mean(d)) / sem if sem else None, "per_sample": d.tolist()})
+    return {"samples": used, "unequilibrated": unequilibrated, "rows": rows, "skipped": skipped,
+            "base_only": sorted(set(base) - set(variant)), "variant_only": sorted(set(variant) - set(base))}
 
 
 def main(argv=None):
@@ -80,20 +94,25 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         base, variant = load(args.base), load(args.variant)
+        c = compare(base, variant)
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    c = compare(base, variant)
     if not c["samples"]:
         print(f"error: no equilibrated sample is in both {args.base} and {args.variant}", file=sys.stderr)
         return 2
     print(f"{len(c['samples'])} paired samples ({', '.join(map(str, c['samples']))})"
-          + (f"; left out, not equilibrated in one run: {c['unequilibrated']}" if c["unequilibrated"] else ""))
+          + (f"; left out, not equilibrated in one run: {c['unequilibrated']}" if c["unequilibrated"] else "")
+          + (f"; in {args.base} only: {c['base_only']}" if c["base_only"] else "")
+          + (f"; in {args.variant} only: {c['variant_only']}" if c["variant_only"] else ""))
     print("| quantity | base | variant | mean difference ± s.e. | difference / s.e. |\n|---|---|---|---|---|")
     for r in c["rows"]:
         f = r["format"]
-        print(f"| {r['quantity']} | {r['base']:{f}} | {r['variant']:{f}} | {r['difference']:+.3g} ± "
-              f"{r['difference_sem']:.2g} | {r['ratio']:+.1f} |")
+        sem = "—" if r["difference_sem"] is None else f"{r['difference_sem']:.2g}"
+        ratio = "—" if r["ratio"] is None else f"{r['ratio']:+.1f}"
+        print(f"| {r['quantity']} | {r['base']:{f}} | {r['variant']:{f}} | {r['difference']:+.3g} ± {sem} | {ratio} |")
+    if c["skipped"]:
+        print(f"not in every sample of both runs, so not compared: {', '.join(c['skipped'])}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(c, f, indent=1)

@@ -127,13 +127,17 @@ def write_order(series, paper_phi, output):
         lines.append(f"| {s['job']} | {s['p']} | {s['n']} | {len(s['phi'])} | {float(np.mean(s['phi'])):.5f} "
                      f"({ref if ref is not None else '—'}) | {float(np.mean(cols['q6'])):.4f} | "
                      f"{float(np.mean(crystal)):.2f} ({float(np.max(crystal)):.2f}) | "
-                     + ("—" if seg is None else f"{float(np.mean(seg)):.3f} ± {float(np.std(seg, ddof=1)) if len(seg) > 1 else 0:.3f}")
+                     + ("—" if seg is None else f"{float(np.mean(seg)):.3f}"
+                        + (f" ± {float(np.std(seg, ddof=1)):.3f}" if len(seg) > 1 else ""))
                      + " |")
     with open(f"{output}/order.md", "w") as f:
-        f.write("\n".join(lines) + "\n\nMeans over the samples. Crystal-like grains: ≥ 8 bonds whose q6 vectors "
-                "correlate above 0.7 (docs/protocol.md §4); Q6: the global bond order. z22 / random mixing: the "
-                "large–large contacts per large grain over their number if the contacts' ends were paired at random "
-                "(z_random_mixing, docs/output-format.md; > 1: the large grains cluster).\n")
+        f.write("\n".join(lines) + "\n\nMeans over the samples (± their standard deviation). Crystal-like grains: ≥ 8 "
+                "bonds whose q6 vectors correlate above 0.7 (docs/protocol.md §4); Q6: the global bond order. "
+                "z22 / random mixing: the large–large contacts per large grain over their number if the contacts' "
+                "ends were paired at random (z_random_mixing, docs/output-format.md). Geometry keeps it well below "
+                "1 in any mixed packing (a large grain's surface is mostly taken by small ones), so compare it "
+                "between series of one N and p: a rise from a fast series to its long-agitation twin is the "
+                "large grains gathering, the paper's first sign of segregation.\n")
 
 
 def write_summary(output, counter, made="", note=""):

@@ -2,10 +2,12 @@
 # SPDX-License-Identifier: MIT
 # jobs/fss.py: the fits recover known parameters from synthetic noisy data, and the report (table, fits,
 # Figure 3 PNG of the requested size) is written from series directories laid out as `phistar run` writes them.
+import io
 import json
 import os
 import sys
 import tempfile
+from contextlib import redirect_stderr
 
 import numpy as np
 
@@ -70,14 +72,21 @@ with tempfile.TemporaryDirectory() as tmp:
                                         "z": {"22": 3.5}, "z_random_mixing": {"22": 2.5}}
             json.dump(result, f)
         for k in range(1, len(phis)):
+            if job == "D20":  # a spread in z22 / random mixing: 1.4 and 1.2 (sample 0), std √0.02
+                result["statistics"]["z"]["22"] = 3.0
             with open(os.path.join(d, f"sample-{k:04d}", "result.json"), "w") as f:
                 json.dump(result, f)
         dirs.append(d)
     report = os.path.join(tmp, "report")
     reasons = os.path.join(tmp, "reasons.toml")
+    experiments = os.path.join(tmp, "experiments.md")
+    with open(experiments, "w") as f:
+        f.write("# Experiments\n\n## A01: the order, along the growth\n")
     with open(reasons, "w") as f:
-        f.write('[A01]\nreason = "a parent fluid equilibrated deeper"\nstatus = "inferred"\nexperiment = "a01-x"\n')
-    check("fss.py exits 0", fss.main(dirs + ["-o", report, "--reasons", reasons]) == 0)
+        f.write('[A01]\nreason = "a parent fluid equilibrated deeper"\nstatus = "inferred"\n'
+                'experiment = "a01-the-order-along-the-growth"\n')
+    with_reasons = ["-o", report, "--reasons", reasons, "--experiments", experiments]
+    check("fss.py exits 0", fss.main(dirs + with_reasons) == 0)
     table = open(os.path.join(report, "table1.md")).read()
     check("table lists every series with the paper's value", all(j in table for j in ("E20", "D20", "C20", "C00")) and "0.7143 ± 0.002" in table)
     fits = json.load(open(os.path.join(report, "fss.json")))
@@ -94,10 +103,10 @@ with tempfile.TemporaryDirectory() as tmp:
     var = np.var([0.716, 0.7155], ddof=1) / 2 + 0.0012 ** 2 / 20 + np.var([0.7185, 0.719], ddof=1) / 2 + 0.00105 ** 2 / 20
     check("table1.md: the rise with agitation D20 → D21 beside the paper's, in combined errors",
           f"| D20 → D21 | 270 → 850 | +0.00300 | +0.00200 | {0.001 / np.sqrt(var):+.1f} |" in table
-          and "C10 → C11" not in table)
+          and "B10 → B11" not in table)
     order = open(os.path.join(report, "order.md")).read()
     check("order.md: D20's Q6, crystal-like fraction (mean, max) and z22 over random mixing; no row without them",
-          "| D20 | 0.7 | 704 | 2 | 0.71575 (0.7165) | 0.0200 | 0.10 (0.10) | 1.400 ± 0.000 |" in order
+          "| D20 | 0.7 | 704 | 2 | 0.71575 (0.7165) | 0.0200 | 0.10 (0.10) | 1.300 ± 0.141 |" in order
           and "| E20 |" not in order)
     summary = open(os.path.join(report, "summary.md")).read()
     check("summary: 3 of D20's 4 z_ij within 2 combined errors, z*, x0 and every force within target",
@@ -107,18 +116,35 @@ with tempfile.TemporaryDirectory() as tmp:
           and "from 7 series (15 samples) written by phistar unknown." in summary)
     check("summary counts Table 1's cells", "| Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors) | 7 | 4 | 5 |" in summary)
     check("table1.md states the reason of the series beyond 3 σc, or that there is none",
-          "- **A01** (+" in table and "a parent fluid equilibrated deeper (inferred; [experiments.md](experiments.md#a01-x))"
-          in table and "- **B10** (-" in table and "no measured reason." in table)
+          "- **A01** (+" in table and "a parent fluid equilibrated deeper (inferred; [experiments.md](experiments.md#a01-the-order-along-the-growth))"
+          in table and "- **B10** (-" in table and "no reason recorded in jobs/paper/reasons.toml." in table)
     check("summary says which series beyond 3 σc have which kind of reason",
-          "Table 1 beyond 3 combined errors: an inferred one for A01; no reason for B10 (table1.md says which)." in summary)
-    for bad, why in [('[X99]\nreason = "r"\nstatus = "measured"\nexperiment = "a"\n', "an unknown series"),
-                     ('[A01]\nreason = "r"\nstatus = "guessed"\nexperiment = "a"\n', "a status not allowed"),
-                     ('[A01]\nreason = ""\nstatus = "measured"\nexperiment = "a"\n', "an empty reason"),
-                     ('[A01]\nreason = "r"\nstatus = "measured"\n', "a missing key"),
-                     ('[A01\n', "a TOML syntax error")]:
+          "Table 1 beyond 3 combined errors: an inferred one for A01; no reason recorded in jobs/paper/reasons.toml for B10 "
+          "(table1.md says which)." in summary)
+    good = 'experiment = "a01-the-order-along-the-growth"\n'
+    for bad, why, says in [
+            ('[X99]\nreason = "r"\nstatus = "measured"\n' + good, "an unknown series", ["[X99]", "allowed: A00"]),
+            ('[A01]\nreason = "r"\nstatus = "guessed"\n' + good, "a status not allowed",
+             ["[A01]", "status = 'guessed'", "allowed: measured, inferred, open"]),
+            ('[A01]\nreason = "r"\nstatus = 3\n' + good, "a status not a string", ["status = 3"]),
+            ('[A01]\nreason = ""\nstatus = "measured"\n' + good, "an empty reason", ["reason = ''", "non-empty"]),
+            ('[A01]\nreason = "r"\nstatus = "measured"\n', "a missing key", ["missing ['experiment']"]),
+            ('[A01]\nreason = "r"\nstatus = "measured"\nsource = "x"\n' + good, "an extra key",
+             ["unexpected ['source']"]),
+            ('A01 = "r"\n', "an entry that is not a table", ["[A01]: must be a table"]),
+            ('[A01]\nreason = "r"\nstatus = "measured"\nexperiment = "a01-x"\n', "an anchor of no heading",
+             ["experiment = 'a01-x'", "a01-the-order-along-the-growth"]),
+            ('[A01\n', "a TOML syntax error", ["reasons.toml"])]:
         with open(reasons, "w") as f:
             f.write(bad)
-        check(f"a reasons file with {why} exits 2", fss.main(dirs + ["-o", report, "--reasons", reasons]) == 2)
+        err = io.StringIO()
+        with redirect_stderr(err):
+            status = fss.main(dirs + with_reasons)
+        check(f"a reasons file with {why} exits 2, naming the file and {says}", status == 2
+              and reasons in err.getvalue() and all(x in err.getvalue() for x in says))
+    check("the same series code twice exits 2", fss.main(dirs + [dirs[0]] + with_reasons) == 2)
+    shipped = fss.load_reasons(fss.REASONS)  # raises on a bad entry or an anchor missing from experiments.md
+    check("the shipped jobs/paper/reasons.toml is valid against docs/paper/experiments.md", "A01" in shipped)
     png = os.path.join(report, "figure3.png")
     with open(png, "rb") as f:
         head = f.read(24)

@@ -21,11 +21,14 @@ def check(name, ok):
     failures += 0 if ok else 1
 
 
-def write(d, k, phi, z22, equilibrated=True):
+def write(d, k, phi, z22, equilibrated=True, grains=1372, drop=None):
     os.makedirs(os.path.join(d, f"sample-{k:04d}"), exist_ok=True)
     r = {"phi_star": phi, "equilibrated": equilibrated, "steps": 1000 + k, "tau": 100.0,
+         "system": {"grains": grains, "species": [{"diameter": 1.0, "count": grains - 49}, {"diameter": 3.0, "count": 49}]},
          "seed": {"collisions_per_grain": 860.0},
          "statistics": {"z_star": 6.06, "z": {"11": 4.1, "22": z22}, "crystal_like_fraction": 0.0}}
+    if drop:
+        del r["statistics"][drop]
     with open(os.path.join(d, f"sample-{k:04d}", "result.json"), "w") as f:
         json.dump(r, f)
 
@@ -49,12 +52,29 @@ with tempfile.TemporaryDirectory() as tmp:
     with redirect_stdout(out):
         status = paired.main([base, variant, "--json", os.path.join(tmp, "c.json")])
     text = out.getvalue()
-    check("main prints the paired table and names the sample left out", status == 0
-          and "3 paired samples (0, 1, 2); left out, not equilibrated in one run: [4]" in text
+    check("main prints the paired table and names the samples left out", status == 0
+          and f"3 paired samples (0, 1, 2); left out, not equilibrated in one run: [4]; in {base} only: [3]" in text
           and "| Φ* | 0.701000 | 0.701200 | +0.0002 ± 5.8e-05 | +3.5 |" in text)
     check("the JSON record holds the per-sample differences",
           len(json.load(open(os.path.join(tmp, "c.json")))["rows"][0]["per_sample"]) == 3)
     check("a directory without samples exits 2", paired.main([base, tmp]) == 2)
+    one_a, one_b = os.path.join(tmp, "one_a"), os.path.join(tmp, "one_b")
+    write(one_a, 0, 0.70, 2.5)
+    write(one_b, 0, 0.701, 2.5, drop="z_star")
+    c1 = paired.compare(paired.load(one_a), paired.load(one_b))
+    row = {r["quantity"]: r for r in c1["rows"]}["Φ*"]
+    check("one common sample: the difference, no standard error (None), and z* missing on one side is skipped",
+          abs(row["difference"] - 1e-3) < 1e-12 and row["difference_sem"] is None and row["ratio"] is None
+          and "z*" in c1["skipped"])
+    out = io.StringIO()
+    with redirect_stdout(out):
+        paired.main([one_a, one_b, "--json", os.path.join(tmp, "one.json")])
+    check("…printed with — and named as skipped, and the JSON is strict (null, no NaN)",
+          "| +0.001 ± — | — |" in out.getvalue() and "so not compared: z*" in out.getvalue()
+          and "NaN" not in open(os.path.join(tmp, "one.json")).read())
+    other = os.path.join(tmp, "other")
+    write(other, 0, 0.71, 3.3, grains=704)
+    check("runs of different systems are refused with exit 2", paired.main([one_a, other]) == 2)
     with open(os.path.join(variant, "sample-0000", "result.json"), "w") as f:
         f.write("{ not json")
     check("an unreadable result.json exits 2", paired.main([base, variant]) == 2)
