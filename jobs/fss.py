@@ -7,7 +7,7 @@
 Each OUTDIR is a series written by `phistar run` (series.csv and sample-*/result.json). Writes
 REPORT/table1.md (every series beside the paper's value, the difference in units of the paper's ΔΦ*/√M, the rise
 of Φ* from each fast series to its long-agitation twin beside the paper's, and for each series beyond 3 combined
-errors the reason jobs/paper/reasons.toml names, or that it records none),
+errors the reason docs/paper/reasons.toml names, or that it records none),
 REPORT/table2.md and table3.md (the paper's Tables 2–3 beside ours, jobs/paper_tables.py), REPORT/order.md (the
 local crystal-like order and the large grains' clustering per series, beside Φ*), REPORT/summary.md
 (how many cells agree), REPORT/fss.json (fits) and REPORT/figure3.png: Φ* against N^−1/2 with ±1 standard deviation, p = 0.5 and 0.7,
@@ -54,7 +54,7 @@ PAPER = {
 LONG_AGITATION = {"A01", "B11", "C11", "B21", "D21"}
 # (fast, long) series of one size and composition: the paper's main effect, the rise of Φ* with agitation.
 AGITATION_PAIRS = (("A00", "A01"), ("C10", "C11"), ("B10", "B11"), ("D20", "D21"), ("B20", "B21"))
-REASONS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper", "reasons.toml")
+REASONS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "paper", "reasons.toml")
 REASON_STATUS = ("measured", "inferred", "open")
 EXPERIMENTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "paper", "experiments.md")
 OHERN = dict(phi=0.639, delta0=0.12, alpha=0.47)  # monodisperse, O'Hern et al. 2003
@@ -110,7 +110,7 @@ def load_series(outdir):
     if loads:
         columns["x0_1_by_load"] = np.array(loads)
     if segregation and len(segregation) == len(rows):
-        columns["z22_over_random"] = np.array(segregation)  # > 1: the large grains touch more than at random
+        columns["z22_over_random"] = np.array(segregation)  # compared between series of one N and p (order.md)
     # nominal p: the large count is rounded to an integer, so the realised fraction is off by ~1e−3
     return {"dir": outdir, "job": first["job"], "n": int(first["system"]["grains"]), "p": round(p, 2), "phi": phi,
             "equilibrated": all(r["equilibrated"] == "true" for r in rows), "columns": columns,
@@ -142,10 +142,12 @@ def agitation_rises(phis):
 def anchors(markdown_path):
     """The anchors of the headings of a markdown file, as GitHub makes them (lower case, punctuation dropped,
     spaces to hyphens)."""
-    out = set()
+    out, fenced = set(), False
     with open(markdown_path, encoding="utf-8") as f:
         for line in f:
-            m = re.match(r"#{1,6}\s+(.*)", line)
+            if line.startswith("```"):
+                fenced = not fenced
+            m = None if fenced else re.match(r"#{1,6}\s+(.*)", line)
             if m:
                 out.add(re.sub(r"\s", "-", re.sub(r"[^\w\s-]", "", m.group(1).strip().lower())))
     return out
@@ -236,7 +238,7 @@ def main(argv=None):
     ap.add_argument("outdirs", nargs="+", help="series directories written by phistar run")
     ap.add_argument("-o", "--output", required=True, help="report directory")
     ap.add_argument("--reasons", default=REASONS, help="why series lie beyond 3 combined errors (TOML; default "
-                    "jobs/paper/reasons.toml)")
+                    "docs/paper/reasons.toml)")
     ap.add_argument("--experiments", default=EXPERIMENTS, help="the markdown page whose headings the reasons' "
                     "experiment anchors name (default docs/paper/experiments.md)")
     args = ap.parse_args(argv)
@@ -322,16 +324,18 @@ def main(argv=None):
                 f.write(f"| {short_code} → {long_code} | {NCOLL[short_code]} → {NCOLL[long_code]} | {ours:+.5f} | "
                         f"{paper:+.5f} | {d:+.1f} |\n")
             f.write("\nΦ*(long) − Φ*(fast) of series of one N and p; σc combines the four means' standard errors.\n")
+        # The link from the report's folder to the experiments page, wherever the report is written.
+        experiments_link = os.path.relpath(args.experiments, args.output)
         if beyond:
             f.write("\n## Beyond 3 combined errors\n\nThe reason is measured when an experiment on the protocol "
                     "produced it, inferred when the experiments point to it but none tests it, open when none is "
-                    "found yet (the entry then says what the experiments ruled out; jobs/paper/reasons.toml).\n\n")
+                    "found yet (the entry then says what the experiments ruled out; docs/paper/reasons.toml).\n\n")
             for code, d in beyond:
                 r = reasons.get(code)
-                text = "no reason recorded in jobs/paper/reasons.toml." if not r else (
+                text = "no reason recorded in docs/paper/reasons.toml." if not r else (
                     ("no reason found yet; " if r["status"] == "open" else "") + r["reason"].strip()
-                    + f" ({r['status']}; [experiments.md](experiments.md#{r['experiment']}))")
-                f.write(f"- **{code}** ({d:+.1f} σc): {text}\n")
+                    + f" ({r['status']}; [experiments.md]({experiments_link}#{r['experiment']}))")
+                f.write(f"- **{code}** ({d:+.2f} σc): {text}\n")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=100)
     colours = {0.0: "tab:blue", 0.5: "tab:red", 0.7: "tab:purple"}
@@ -374,7 +378,7 @@ def main(argv=None):
         f"{label} {', '.join(by_status[st])}" for st, label in
         (("measured", "a measured reason for"), ("inferred", "an inferred one for"),
          ("open", "an open question (the candidates ruled out listed) for"),
-         ("none", "no reason recorded in jobs/paper/reasons.toml for"))
+         ("none", "no reason recorded in docs/paper/reasons.toml for"))
         if by_status[st]) + " (table1.md says which)."))
     paper_tables.write_summary(args.output, counter, made, note)
     print(f"wrote {args.output}/table1.md, table2.md, table3.md, order.md, summary.md, fss.json, figure3.png")

@@ -17,6 +17,7 @@ import glob
 import json
 import math
 import os
+import re
 import sys
 
 import numpy as np
@@ -36,7 +37,10 @@ def load(directory):
     """sample index → result.json of a series directory; ValueError when there is none or one is unreadable."""
     out = {}
     for path in sorted(glob.glob(os.path.join(directory, "sample-*", "result.json"))):
-        k = int(os.path.basename(os.path.dirname(path)).split("-")[1])
+        name = os.path.basename(os.path.dirname(path))
+        if not re.fullmatch(r"sample-\d{4,}", name):
+            continue  # not a sample folder phistar writes (e.g. a copy: sample-0003-bak)
+        k = int(name.split("-")[1])
         try:
             with open(path) as f:
                 out[k] = json.load(f)
@@ -44,6 +48,8 @@ def load(directory):
             raise ValueError(f"{path}: {e}") from None
         if "phi_star" not in out[k] or "equilibrated" not in out[k]:
             raise ValueError(f"{path}: not a finished sample (no phi_star / equilibrated)")
+        if out[k].get("sample", k) != k:
+            raise ValueError(f"{path}: result.json says sample {out[k]['sample']}, its folder {k}")
     if not out:
         raise ValueError(f"{directory}: no sample-*/result.json")
     return out
@@ -77,11 +83,14 @@ def compare(base, variant):
             continue
         a, b = np.array(a, float), np.array(b, float)
         d = b - a
-        # One sample, or no spread, has no standard error: None (null in JSON, "—" in the table).
+        # One sample has no standard error: None (null in JSON, "—" in the table); neither has a ratio
+        # when the differences have no spread beyond round-off of the values compared.
         sem = float(np.std(d, ddof=1)) / math.sqrt(len(d)) if len(d) > 1 else None
+        noise = 1e-12 * max(1.0, float(np.max(np.abs(a))))
         rows.append({"quantity": label, "format": fmt, "base": float(np.mean(a)), "variant": float(np.mean(b)),
                      "difference": float(np.mean(d)), "difference_sem": sem,
-                     "ratio": float(np.mean(d)) / sem if sem else None, "per_sample": d.tolist()})
+                     "ratio": float(np.mean(d)) / sem if sem is not None and sem > noise else None,
+                     "per_sample": d.tolist()})
     return {"samples": used, "unequilibrated": unequilibrated, "rows": rows, "skipped": skipped,
             "base_only": sorted(set(base) - set(variant)), "variant_only": sorted(set(variant) - set(base))}
 

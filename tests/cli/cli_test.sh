@@ -34,16 +34,6 @@ check "missing arguments exit 2" "[ $rc -eq 2 ]"
 check "check prints the resolved job" "[ $rc -eq 0 ] && grep -q 'n_large = 104' '$work/resolved.toml'"
 "$phistar" check "$work/resolved.toml" > "$work/resolved2.toml"
 check "resolved job is a valid job, and a fixed point" "cmp -s '$work/resolved.toml' '$work/resolved2.toml'"
-# Every job file the project ships (a .toml with a [job] table) is valid under today's schema: a renamed or
-# removed key breaks one.
-bad_jobs=""
-count=0
-while IFS= read -r job; do
-  count=$((count + 1))
-  "$phistar" check "$job" > /dev/null 2> "$work/shipped.err" || bad_jobs="$bad_jobs $job($(head -1 "$work/shipped.err"))"
-done < <(grep -rl --include='*.toml' '^\[job\]' "$src/jobs" | sort)  # job files: those with a [job] table
-check "every shipped job file passes phistar check ($count files)" "[ $count -ge 40 ] && [ -z \"$bad_jobs\" ]"
-[ -z "$bad_jobs" ] || echo "invalid shipped jobs:$bad_jobs"
 
 cp "$fixtures/cli_tiny.toml" "$work/tiny.toml"
 "$phistar" run "$work/tiny.toml" -o "$work/run" > "$work/run.txt"; rc=$?

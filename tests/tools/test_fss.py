@@ -116,10 +116,10 @@ with tempfile.TemporaryDirectory() as tmp:
           and "from 7 series (15 samples) written by phistar unknown." in summary)
     check("summary counts Table 1's cells", "| Table 1, ⟨Φ*⟩ (within 2 / 3 combined errors) | 7 | 4 | 5 |" in summary)
     check("table1.md states the reason of the series beyond 3 σc, or that there is none",
-          "- **A01** (+" in table and "a parent fluid equilibrated deeper (inferred; [experiments.md](experiments.md#a01-the-order-along-the-growth))"
-          in table and "- **B10** (-" in table and "no reason recorded in jobs/paper/reasons.toml." in table)
+          "- **A01** (+" in table and "a parent fluid equilibrated deeper (inferred; [experiments.md](../experiments.md#a01-the-order-along-the-growth))"
+          in table and "- **B10** (-" in table and "no reason recorded in docs/paper/reasons.toml." in table)
     check("summary says which series beyond 3 σc have which kind of reason",
-          "Table 1 beyond 3 combined errors: an inferred one for A01; no reason recorded in jobs/paper/reasons.toml for B10 "
+          "Table 1 beyond 3 combined errors: an inferred one for A01; no reason recorded in docs/paper/reasons.toml for B10 "
           "(table1.md says which)." in summary)
     good = 'experiment = "a01-the-order-along-the-growth"\n'
     for bad, why, says in [
@@ -143,8 +143,15 @@ with tempfile.TemporaryDirectory() as tmp:
         check(f"a reasons file with {why} exits 2, naming the file and {says}", status == 2
               and reasons in err.getvalue() and all(x in err.getvalue() for x in says))
     check("the same series code twice exits 2", fss.main(dirs + [dirs[0]] + with_reasons) == 2)
+    with open(reasons, "w") as f:  # D20 lies within 3 σc: its reason is stale, and said to be
+        f.write('[D20]\nreason = "r"\nstatus = "open"\n' + good)
+    err = io.StringIO()
+    with redirect_stderr(err):
+        status = fss.main(dirs + with_reasons)
+    check("a reason for a series now within 3 σc is warned of", status == 0
+          and "gives a reason for D20, now within 3 combined errors" in err.getvalue())
     shipped = fss.load_reasons(fss.REASONS)  # raises on a bad entry or an anchor missing from experiments.md
-    check("the shipped jobs/paper/reasons.toml is valid against docs/paper/experiments.md", "A01" in shipped)
+    check("the shipped docs/paper/reasons.toml is valid against docs/paper/experiments.md", "A01" in shipped)
     png = os.path.join(report, "figure3.png")
     with open(png, "rb") as f:
         head = f.read(24)

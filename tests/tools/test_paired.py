@@ -75,6 +75,16 @@ with tempfile.TemporaryDirectory() as tmp:
     other = os.path.join(tmp, "other")
     write(other, 0, 0.71, 3.3, grains=704)
     check("runs of different systems are refused with exit 2", paired.main([one_a, other]) == 2)
+    import shutil
+    shutil.copytree(os.path.join(one_a, "sample-0000"), os.path.join(one_a, "sample-0000-bak"))
+    check("a folder phistar does not write (sample-0000-bak) is not read as a sample",
+          sorted(paired.load(one_a)) == [0])
+    with open(os.path.join(one_a, "sample-0000", "result.json")) as f:
+        r = json.load(f)
+    r["sample"] = 5
+    with open(os.path.join(one_a, "sample-0000", "result.json"), "w") as f:
+        json.dump(r, f)
+    check("a result.json whose sample is not its folder's exits 2", paired.main([one_a, one_b]) == 2)
     with open(os.path.join(variant, "sample-0000", "result.json"), "w") as f:
         f.write("{ not json")
     check("an unreadable result.json exits 2", paired.main([base, variant]) == 2)
