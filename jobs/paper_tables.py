@@ -26,6 +26,8 @@ TABLE2 = {
     "D21": ((2.66, 0.11), (1.37, 0.04), (15.9, 0.4), (3.53, 0.23), 6.049, 14.4),
     "E20": ((2.70, 0.15), (1.36, 0.06), (16.0, 0.7), (3.37, 0.32), 6.043, 14.0),
 }
+# One size: the paper's text gives z* and x0 for A00 only (docs/protocol.md §7).
+TABLE2_ONE_SIZE = {"A00": (6.074, 1.3)}
 # code → (F11, F12, F22, W11, W12, W22)
 TABLE3 = {
     "B10": (0.827, 1.24, 4.47, 1.32, 1.36, 1.14), "B11": (0.780, 1.24, 4.88, 1.36, 1.41, 1.15),
@@ -86,6 +88,15 @@ def write(series, paper_m, output, counter):
             loads = cols.get("x0_1_by_load")
             cells.append("—" if loads is None else f"{100 * float(np.mean(loads)):.1f}")
             t2.append(f"| {s['job']} | {m} | " + " | ".join(cells) + " |")
+        if s["job"] in TABLE2_ONE_SIZE and "z_star" in cols and "x0_1" in cols:
+            zs_ref, x0_ref = TABLE2_ONE_SIZE[s["job"]]
+            zs, x0 = float(np.mean(cols["z_star"])), 100 * float(np.mean(cols["x0_1"]))
+            counter.add(f"Table 2, z* (within {TARGETS['z_star']})", abs(zs - zs_ref) <= TARGETS["z_star"])
+            counter.add(f"Table 2, x0 (within {TARGETS['x0_points']} points)", abs(x0 - x0_ref) <= TARGETS["x0_points"])
+            loads = cols.get("x0_1_by_load")
+            t2.append(f"| {s['job']} | {m} | — | — | — | — | {zs:.3f} ({zs_ref}) [{zs - zs_ref:+.3f}] | "
+                      f"{x0:.1f} ({x0_ref}) [{x0 - x0_ref:+.1f}] | "
+                      + ("—" if loads is None else f"{100 * float(np.mean(loads)):.1f}") + " |")
         if s["job"] in TABLE3 and "F_11" in cols:
             ref = TABLE3[s["job"]]
             names = ["F_11", "F_12", "F_22", "F_rms_over_mean_11", "F_rms_over_mean_12", "F_rms_over_mean_22"]
@@ -103,7 +114,8 @@ def write(series, paper_m, output, counter):
             t3.append(f"| {s['job']} | " + " | ".join(cells) + " |")
     with open(f"{output}/table2.md", "w") as f:
         f.write("\n".join(t2) + "\n\n[Δ/σc]: (ours − paper) / √(s_ours²/M_ours + s_paper²/M_paper) for the z_ij; "
-                "the difference itself for z* and x0. x0 is the fraction of the small grains that are "
+                "the difference itself for z* and x0 (for one size the paper gives them for A00 only). x0 is the fraction of "
+                "the small grains that are "
                 "rattlers by the 4-core rule; x0 by load, by the rule of grains whose every contact carries "
                 "< 1e-3 P d² (docs/protocol.md §4).\n")
     with open(f"{output}/table3.md", "w") as f:

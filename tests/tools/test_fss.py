@@ -158,6 +158,17 @@ with tempfile.TemporaryDirectory() as tmp:
     width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
     check(f"figure3.png is a 640×480 PNG (got {width}×{height})", head[:8] == b"\x89PNG\r\n\x1a\n" and (width, height) == (640, 480))
     check("a missing series.csv exits 2", fss.main([tmp, "-o", report]) == 2)
+# One size: the paper gives z* and x0 for A00 alone; Table 2 compares those two and counts them.
+with tempfile.TemporaryDirectory() as tmp:
+    counter = paper_tables.Counter()
+    a00 = {"job": "A00", "p": 0.0, "n": 4000, "phi": np.array([0.637, 0.6372]),
+           "columns": {"z_star": np.array([6.06, 6.07]), "x0_1": np.array([0.014, 0.016])}}
+    paper_tables.write([a00], {"A00": 5}, tmp, counter)
+    t2 = open(os.path.join(tmp, "table2.md")).read()
+    check("Table 2: A00's z* and x0 beside the paper's text (6.074, 1.3 %), no z_ij",
+          "| A00 | 2 | — | — | — | — | 6.065 (6.074) [-0.009] | 1.5 (1.3) [+0.2] | — |" in t2
+          and counter.cells["Table 2, z* (within 0.05)"] == [1, 1, 1]
+          and counter.cells["Table 2, x0 (within 1.5 points)"] == [1, 1, 1])
 # ⟨Φ*⟩ flat beyond the smallest size: the free-α fit runs away; the report must fall back to α = 1/2 and say so.
 flat_n = [352, 704, 1372, 2916]
 flat = fss.fit_with_fallback(flat_n, [0.7152, 0.71675, 0.71618, 0.71656], [3.7e-4, 3.0e-4, 3.9e-4, 9.5e-4])
