@@ -431,7 +431,9 @@ TableSpec dem_table() {
       number(
           "initial_velocity_scale",
           +[](Job& j) -> double& { return j.dem.options.initial_velocity_scale; }, closed(0, 10),
-          "", "the seed's thermal velocities × this at the start (0: from rest; the paper does not say)"),
+          "",
+          "the seed's thermal velocities × this at the start "
+          "(0: from rest; the paper does not say)"),
       number(
           "force_tolerance", +[](Job& j) -> double& { return j.dem.options.tolerances.force; },
           above(0, 1), "P⟨d⟩²", "max net force on a non-rattler"),
