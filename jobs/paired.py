@@ -38,9 +38,11 @@ def load(directory):
     out = {}
     for path in sorted(glob.glob(os.path.join(directory, "sample-*", "result.json"))):
         name = os.path.basename(os.path.dirname(path))
-        if not re.fullmatch(r"sample-\d{4,}", name):
+        if not re.fullmatch(r"sample-[0-9]{4,}", name):
             continue  # not a sample folder phistar writes (e.g. a copy: sample-0003-bak)
         k = int(name.split("-")[1])
+        if k in out:
+            raise ValueError(f"{path}: a second folder for sample {k}")
         try:
             with open(path) as f:
                 out[k] = json.load(f)

@@ -85,6 +85,15 @@ with tempfile.TemporaryDirectory() as tmp:
     with open(os.path.join(one_a, "sample-0000", "result.json"), "w") as f:
         json.dump(r, f)
     check("a result.json whose sample is not its folder's exits 2", paired.main([one_a, one_b]) == 2)
+    shutil.copytree(os.path.join(one_b, "sample-0000"), os.path.join(one_b, "sample-00000"))
+    check("two folders of one sample (sample-0000, sample-00000) exit 2", paired.main([one_b, one_b]) == 2)
+    flat_a, flat_b = os.path.join(tmp, "flat_a"), os.path.join(tmp, "flat_b")
+    for k in range(3):  # the same difference up to round-off: no ratio
+        write(flat_a, k, 0.70 + 0.001 * k, 2.5)
+        write(flat_b, k, 0.70 + 0.001 * k + 1e-4, 2.5)
+    frow = {r["quantity"]: r for r in paired.compare(paired.load(flat_a), paired.load(flat_b))["rows"]}["Φ*"]
+    check("differences without spread beyond round-off give no ratio", frow["ratio"] is None
+          and abs(frow["difference"] - 1e-4) < 1e-12)
     with open(os.path.join(variant, "sample-0000", "result.json"), "w") as f:
         f.write("{ not json")
     check("an unreadable result.json exits 2", paired.main([base, variant]) == 2)
