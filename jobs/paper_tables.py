@@ -69,34 +69,30 @@ def write(series, paper_m, output, counter):
           + " | ".join(f"rms/mean {ij} (paper)" for ij in ("11", "12", "22")) + " |", "|---|" + "---|" * 6]
     for s in sorted(series, key=lambda s: (s["p"], s["n"], s["job"])):
         cols, m = s.get("columns", {}), len(s["phi"])
-        if s["job"] in TABLE2 and "z_11" in cols:
-            ref = TABLE2[s["job"]]
+        if (s["job"] in TABLE2 and "z_11" in cols) or (s["job"] in TABLE2_ONE_SIZE and "z_star" in cols):
             cells = []
-            for k, ij in enumerate(PAIRS):
-                mean, std, sc = combined(cols[f"z_{ij}"], m, ref[k][1], paper_m[s["job"]])
-                d = (mean - ref[k][0]) / sc if sc > 0 else float("inf")
-                counter.add("Table 2, z_ij (within 2 / 3 combined errors)", abs(d) <= 2, abs(d) <= 3)
-                cells.append(f"{mean:.3g} ± {std:.2g} ({ref[k][0]} ± {ref[k][1]}) [{d:+.1f}]")
+            if s["job"] in TABLE2:
+                ref = TABLE2[s["job"]]
+                zs_ref, x0_ref = ref[4], ref[5]
+                for k, ij in enumerate(PAIRS):
+                    mean, std, sc = combined(cols[f"z_{ij}"], m, ref[k][1], paper_m[s["job"]])
+                    d = (mean - ref[k][0]) / sc if sc > 0 else float("inf")
+                    counter.add("Table 2, z_ij (within 2 / 3 combined errors)", abs(d) <= 2, abs(d) <= 3)
+                    cells.append(f"{mean:.3g} ± {std:.2g} ({ref[k][0]} ± {ref[k][1]}) [{d:+.1f}]")
+            else:  # one size: the paper's text gives z* and x0 only
+                zs_ref, x0_ref = TABLE2_ONE_SIZE[s["job"]]
+                cells = ["—"] * len(PAIRS)
             zs = float(np.mean(cols["z_star"]))
             # The paper's x0: the fraction of the small grains that carry no force (its large ones all do).
             x0 = 100 * float(np.mean(cols["x0_1"]))
-            counter.add(f"Table 2, z* (within {TARGETS['z_star']})", abs(zs - ref[4]) <= TARGETS["z_star"])
-            counter.add(f"Table 2, x0 (within {TARGETS['x0_points']} points)", abs(x0 - ref[5]) <= TARGETS["x0_points"])
-            cells.append(f"{zs:.3f} ({ref[4]}) [{zs - ref[4]:+.3f}]")
-            cells.append(f"{x0:.1f} ({ref[5]}) [{x0 - ref[5]:+.1f}]")
+            counter.add(f"Table 2, z* (within {TARGETS['z_star']})", abs(zs - zs_ref) <= TARGETS["z_star"])
+            counter.add(f"Table 2, x0 (within {TARGETS['x0_points']} points)", abs(x0 - x0_ref) <= TARGETS["x0_points"])
+            cells.append(f"{zs:.3f} ({zs_ref}) [{zs - zs_ref:+.3f}]")
+            cells.append(f"{x0:.1f} ({x0_ref}) [{x0 - x0_ref:+.1f}]")
             # The rattler fraction by the load rule (docs/protocol.md §4), not counted in the summary.
             loads = cols.get("x0_1_by_load")
             cells.append("—" if loads is None else f"{100 * float(np.mean(loads)):.1f}")
             t2.append(f"| {s['job']} | {m} | " + " | ".join(cells) + " |")
-        if s["job"] in TABLE2_ONE_SIZE and "z_star" in cols and "x0_1" in cols:
-            zs_ref, x0_ref = TABLE2_ONE_SIZE[s["job"]]
-            zs, x0 = float(np.mean(cols["z_star"])), 100 * float(np.mean(cols["x0_1"]))
-            counter.add(f"Table 2, z* (within {TARGETS['z_star']})", abs(zs - zs_ref) <= TARGETS["z_star"])
-            counter.add(f"Table 2, x0 (within {TARGETS['x0_points']} points)", abs(x0 - x0_ref) <= TARGETS["x0_points"])
-            loads = cols.get("x0_1_by_load")
-            t2.append(f"| {s['job']} | {m} | — | — | — | — | {zs:.3f} ({zs_ref}) [{zs - zs_ref:+.3f}] | "
-                      f"{x0:.1f} ({x0_ref}) [{x0 - x0_ref:+.1f}] | "
-                      + ("—" if loads is None else f"{100 * float(np.mean(loads)):.1f}") + " |")
         if s["job"] in TABLE3 and "F_11" in cols:
             ref = TABLE3[s["job"]]
             names = ["F_11", "F_12", "F_22", "F_rms_over_mean_11", "F_rms_over_mean_12", "F_rms_over_mean_22"]

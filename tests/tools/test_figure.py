@@ -19,15 +19,9 @@ import numpy as np  # noqa: E402
 JOBS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "jobs")
 sys.path.insert(0, JOBS)
 import figure  # noqa: E402
+from checks import check, finish  # noqa: E402
 
 SCRIPT = os.path.join(JOBS, "figure.py")
-failures = 0
-
-
-def check(name, ok):
-    global failures
-    print(("ok: " if ok else "FAIL: ") + name)
-    failures += 0 if ok else 1
 
 
 def close(a, b, tol=1e-9):
@@ -199,4 +193,4 @@ with tempfile.TemporaryDirectory() as tmp:
         check(f"bad input, {name}: exit 2 (got {rc}), message names it: {se.strip().splitlines()[-1] if se.strip() else ''!r}",
               rc == 2 and all(w in se for w in words) and "Traceback" not in se)
     check("no figure written on bad input", not os.path.exists(out))
-sys.exit(1 if failures else 0)
+finish()

@@ -15,13 +15,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "jobs"))
 import fss  # noqa: E402
 import paper_tables  # noqa: E402
 
-failures = 0
-
-
-def check(name, ok):
-    global failures
-    print(("ok: " if ok else "FAIL: ") + name)
-    failures += 0 if ok else 1
+from checks import check, finish  # noqa: E402
 
 
 rng = np.random.default_rng(1)
@@ -177,4 +171,4 @@ check("a flat series falls back to α = 1/2 and keeps the rejected free fit", fl
 good = fss.fit_with_fallback(n, mean, sem)
 check("a well-determined series keeps α free", not good.get("alpha_fixed") and abs(good["alpha"] - 0.5) < 0.15)
 
-sys.exit(1 if failures else 0)
+finish()

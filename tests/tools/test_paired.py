@@ -12,13 +12,7 @@ from contextlib import redirect_stdout
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "jobs"))
 import paired  # noqa: E402
 
-failures = 0
-
-
-def check(name, ok):
-    global failures
-    print(("ok: " if ok else "FAIL: ") + name)
-    failures += 0 if ok else 1
+from checks import check, finish  # noqa: E402
 
 
 def write(d, k, phi, z22, equilibrated=True, grains=1372, drop=None):
@@ -98,4 +92,4 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write("{ not json")
     check("an unreadable result.json exits 2", paired.main([base, variant]) == 2)
 
-sys.exit(1 if failures else 0)
+finish()
